@@ -11,8 +11,8 @@ use crate::scenario::{Action, Scenario, VariableKind};
 use crate::slave::{Fmu, Slave, SlaveError, Value, VariableRef};
 use crate::ssp::{self, SystemStructure};
 use model_description::{Causality, ValueKind};
-use std::collections::HashMap;
 use std::path::PathBuf;
+use std::time::{Duration, Instant};
 
 /// Why a system could not be set up or run.
 #[derive(Debug, thiserror::Error)]
@@ -54,6 +54,120 @@ struct Link {
     offset: f64,
 }
 
+/// The connections into one slave, prepared for the hot path: for each source slave, the Real
+/// variables to read in one `fmi2GetReal`; all of them are then written in one `fmi2SetReal`.
+#[derive(Debug, Default)]
+struct Inbound {
+    groups: Vec<SourceGroup>,
+    /// Links of other types (Integer, Boolean, String), moved one by one.
+    other: Vec<usize>,
+    /// Scratch for the values to write (the links not held by the manipulator).
+    set_vrs: Vec<u32>,
+    set_values: Vec<f64>,
+}
+
+/// The Real connections out of one slave, read in one `fmi2GetReal` by [`Execution::transfer_all`].
+#[derive(Debug, Default)]
+struct Outbound {
+    vrs: Vec<u32>,
+    links: Vec<usize>,
+    values: Vec<f64>,
+}
+
+#[derive(Debug)]
+struct SourceGroup {
+    source: usize,
+    vrs: Vec<u32>,
+    links: Vec<usize>,
+    values: Vec<f64>,
+}
+
+/// Time spent in each slave's FMU calls and in the whole loop, when measured
+/// ([`Execution::measure_time`]). Whatever the loop spends outside the FMU calls is the
+/// master's own overhead.
+///
+/// Reading the clock around every call costs time of its own, part of it inside the measured
+/// interval and part outside. Both parts are calibrated when measuring starts (timing an empty
+/// call many times) and subtracted by [`Timings::fmu`] and [`Timings::master`]; the raw
+/// figures stay available.
+#[derive(Debug, Clone, Default)]
+pub struct Timings {
+    /// Per slave (in the system's order): time inside its FMU calls, raw, and the number of
+    /// calls.
+    pub in_fmu: Vec<Duration>,
+    pub calls: Vec<u64>,
+    /// The whole of the measured communication steps (manipulator, transfers, steps,
+    /// observers), raw.
+    pub total: Duration,
+    pub steps: u64,
+    /// Calibration: what timing one call adds inside and outside the measured interval.
+    pub clock_inside: Duration,
+    pub clock_outside: Duration,
+}
+
+impl Timings {
+    fn new(slaves: usize) -> Self {
+        Timings {
+            in_fmu: vec![Duration::ZERO; slaves],
+            calls: vec![0; slaves],
+            ..Timings::default()
+        }
+    }
+
+    /// Measures what [`timed`] costs for a call that does nothing.
+    fn calibrated(slaves: usize) -> Self {
+        const CALLS: u32 = 20_000;
+        let mut probe = Some(Timings::new(1));
+        let started = Instant::now();
+        for _ in 0..CALLS {
+            timed(&mut probe, 0, || std::hint::black_box(()));
+        }
+        let elapsed = started.elapsed();
+        let inside = probe.expect("set above").in_fmu[0];
+        Timings {
+            clock_inside: inside / CALLS,
+            clock_outside: elapsed.saturating_sub(inside) / CALLS,
+            ..Timings::new(slaves)
+        }
+    }
+
+    /// Time inside slave `index`'s FMU calls, the clock's share subtracted.
+    pub fn fmu(&self, index: usize) -> Duration {
+        self.in_fmu[index].saturating_sub(times(self.clock_inside, self.calls[index]))
+    }
+
+    /// The master's own time (outside the FMU calls), the clock's share subtracted.
+    pub fn master(&self) -> Duration {
+        let calls: u64 = self.calls.iter().sum();
+        self.total
+            .saturating_sub(self.in_fmu.iter().sum::<Duration>())
+            .saturating_sub(times(self.clock_outside, calls))
+    }
+
+    /// The whole of the measured steps without the clock's cost.
+    pub fn corrected_total(&self) -> Duration {
+        self.master() + (0..self.in_fmu.len()).map(|i| self.fmu(i)).sum::<Duration>()
+    }
+}
+
+fn times(duration: Duration, count: u64) -> Duration {
+    Duration::from_secs_f64(duration.as_secs_f64() * count as f64)
+}
+
+/// Runs one FMU call, adding its duration to `slave`'s account when timing is on.
+fn timed<T>(timings: &mut Option<Timings>, slave: usize, call: impl FnOnce() -> T) -> T {
+    match timings {
+        None => call(),
+        Some(timings) => {
+            let started = Instant::now();
+            let result = call();
+            timings.in_fmu[slave] += started.elapsed();
+            timings.calls[slave] += 1;
+            result
+        }
+    }
+}
+
 /// A start value bound by the system structure: (slave, variable, value).
 pub type Binding = (usize, VariableRef, Value);
 
@@ -83,21 +197,83 @@ pub struct Execution {
     // The FMUs own the unpacked archives: they must outlive the slaves (dropped after them).
     _fmus: Vec<Fmu>,
     links: Vec<Link>,
-    /// Values the manipulator holds on a variable, applied after every transfer.
-    held: HashMap<(usize, u32), (VariableRef, Held)>,
+    /// For each slave, its incoming connections, and its outgoing Real ones.
+    inbound: Vec<Inbound>,
+    outbound: Vec<Outbound>,
+    /// Values the manipulator holds on variables, applied after every transfer, in the order
+    /// the events came.
+    held: Vec<HeldVariable>,
+    /// Per link: whether the manipulator holds its target (the connection then writes nothing).
+    link_held: Vec<bool>,
     algorithm: Algorithm,
     start: f64,
     step: f64,
     steps_done: u64,
     stop: Option<f64>,
-    /// Connection targets' latest transferred values, for a bias to add to.
-    pub(crate) last_transfer: HashMap<(usize, u32), f64>,
+    /// The step count [`run`] is heading for, so that observers can size their storage.
+    planned_steps: Option<u64>,
+    /// Per link: the latest value transferred (NaN before the first), for a bias to add to and
+    /// to see when initialisation has settled.
+    last_transfer: Vec<f64>,
+    timings: Option<Timings>,
 }
 
 #[derive(Debug, Clone)]
 enum Held {
     Override(Value),
     Bias(f64),
+}
+
+#[derive(Debug, Clone)]
+struct HeldVariable {
+    slave: usize,
+    variable: VariableRef,
+    held: Held,
+    /// The connection into the variable, if any (a bias adds to its value).
+    link: Option<usize>,
+}
+
+/// The Real links out of each slave.
+fn outbound_of(slaves: usize, links: &[Link]) -> Vec<Outbound> {
+    let mut outbound: Vec<Outbound> = (0..slaves).map(|_| Outbound::default()).collect();
+    for (index, link) in links.iter().enumerate() {
+        if link.from.1.kind == ValueKind::Real {
+            let out = &mut outbound[link.from.0];
+            out.vrs.push(link.from.1.value_reference);
+            out.links.push(index);
+            out.values.push(0.0);
+        }
+    }
+    outbound
+}
+
+/// Groups the links into per-target, per-source batches.
+fn inbound_of(slaves: usize, links: &[Link]) -> Vec<Inbound> {
+    let mut inbound: Vec<Inbound> = (0..slaves).map(|_| Inbound::default()).collect();
+    for (index, link) in links.iter().enumerate() {
+        let target = &mut inbound[link.to.0];
+        if link.from.1.kind != ValueKind::Real {
+            target.other.push(index);
+            continue;
+        }
+        let source = link.from.0;
+        let group = match target.groups.iter().position(|g| g.source == source) {
+            Some(g) => &mut target.groups[g],
+            None => {
+                target.groups.push(SourceGroup {
+                    source,
+                    vrs: Vec::new(),
+                    links: Vec::new(),
+                    values: Vec::new(),
+                });
+                target.groups.last_mut().expect("just pushed")
+            }
+        };
+        group.vrs.push(link.from.1.value_reference);
+        group.links.push(index);
+        group.values.push(0.0);
+    }
+    inbound
 }
 
 fn value_of(value: &ssp::Value) -> Value {
@@ -239,17 +415,22 @@ impl Execution {
         let stop = structure.default_experiment.and_then(|e| e.stop_time);
         Ok((
             Execution {
+                inbound: inbound_of(slaves.len(), &links),
+                outbound: outbound_of(slaves.len(), &links),
+                link_held: vec![false; links.len()],
+                last_transfer: vec![f64::NAN; links.len()],
                 names,
                 slaves,
                 _fmus: fmus,
                 links,
-                held: HashMap::new(),
+                held: Vec::new(),
                 algorithm: Algorithm::GaussSeidel(order),
                 start,
                 step,
                 steps_done: 0,
                 stop,
-                last_transfer: HashMap::new(),
+                planned_steps: None,
+                timings: None,
             },
             parameters,
         ))
@@ -308,6 +489,12 @@ impl Execution {
         }
     }
 
+    /// Steps left in the current [`run`], if one is under way.
+    pub fn remaining_steps(&self) -> Option<u64> {
+        self.planned_steps
+            .map(|planned| planned.saturating_sub(self.steps_done))
+    }
+
     pub fn steps_done(&self) -> u64 {
         self.steps_done
     }
@@ -350,7 +537,23 @@ impl Execution {
     }
 
     pub fn get(&mut self, probe: &Probe) -> Result<Value, ExecutionError> {
-        Ok(self.slaves[probe.slave].get(&probe.variable)?)
+        let slave = &mut self.slaves[probe.slave];
+        Ok(timed(&mut self.timings, probe.slave, || {
+            slave.get(&probe.variable)
+        })?)
+    }
+
+    /// Real variables of one slave by value reference, in one call.
+    pub fn get_reals(
+        &mut self,
+        slave: usize,
+        vrs: &[u32],
+        values: &mut [f64],
+    ) -> Result<(), ExecutionError> {
+        let instance = &mut self.slaves[slave];
+        Ok(timed(&mut self.timings, slave, || {
+            instance.get_reals(vrs, values)
+        })?)
     }
 
     pub fn set(
@@ -359,20 +562,51 @@ impl Execution {
         variable: &VariableRef,
         value: &Value,
     ) -> Result<(), ExecutionError> {
-        Ok(self.slaves[slave].set(variable, value)?)
+        let instance = &mut self.slaves[slave];
+        Ok(timed(&mut self.timings, slave, || {
+            instance.set(variable, value)
+        })?)
+    }
+
+    /// Starts measuring the time spent in each FMU's calls and in the whole loop of
+    /// [`run`] (off by default: reading the clock costs a little on every call).
+    pub fn measure_time(&mut self) {
+        self.timings = Some(Timings::calibrated(self.slaves.len()));
+    }
+
+    /// What [`Execution::measure_time`] has measured so far.
+    pub fn timings(&self) -> Option<&Timings> {
+        self.timings.as_ref()
     }
 
     /// Holds `variable` at `value` (override) or its source plus `bias` from now on; `None`
     /// releases it.
     fn hold(&mut self, slave: usize, variable: &VariableRef, held: Option<Held>) {
-        let key = (slave, variable.value_reference);
+        let same = |h: &HeldVariable| {
+            h.slave == slave && h.variable.value_reference == variable.value_reference
+        };
         match held {
-            Some(h) => {
-                self.held.insert(key, (variable.clone(), h));
+            Some(held) => {
+                let link = self.links.iter().position(|l| {
+                    l.to.0 == slave && l.to.1.value_reference == variable.value_reference
+                });
+                let entry = HeldVariable {
+                    slave,
+                    variable: variable.clone(),
+                    held,
+                    link,
+                };
+                match self.held.iter_mut().find(|h| same(h)) {
+                    Some(existing) => *existing = entry,
+                    None => self.held.push(entry),
+                }
             }
-            None => {
-                self.held.remove(&key);
-            }
+            None => self.held.retain(|h| !same(h)),
+        }
+        for (index, link) in self.links.iter().enumerate() {
+            self.link_held[index] = self.held.iter().any(|h| {
+                h.slave == link.to.0 && h.variable.value_reference == link.to.1.value_reference
+            });
         }
     }
 
@@ -406,53 +640,143 @@ impl Execution {
         Ok(())
     }
 
-    /// Moves every connection's value; true if any target changed.
+    /// Moves every connection's value: one read per source slave, one write per target;
+    /// true if any target changed.
     fn transfer_all(&mut self) -> Result<bool, ExecutionError> {
+        let Execution {
+            slaves,
+            links,
+            inbound,
+            outbound,
+            link_held,
+            last_transfer,
+            timings,
+            ..
+        } = self;
         let mut changed = false;
-        for index in 0..self.links.len() {
-            changed |= self.transfer(index)?;
+        for (source, out) in outbound.iter_mut().enumerate() {
+            if out.vrs.is_empty() {
+                continue;
+            }
+            let slave = &mut slaves[source];
+            timed(timings, source, || slave.get_reals(&out.vrs, &mut out.values))?;
+            for (&index, &raw) in out.links.iter().zip(&out.values) {
+                let link = &links[index];
+                let value = link.factor * raw + link.offset;
+                // NaN before the first transfer: the first always counts as a change.
+                changed |= last_transfer[index] != value;
+                last_transfer[index] = value;
+            }
+        }
+        for (target, into) in inbound.iter_mut().enumerate() {
+            into.set_vrs.clear();
+            into.set_values.clear();
+            for group in &into.groups {
+                for &index in &group.links {
+                    if !link_held[index] {
+                        into.set_vrs.push(links[index].to.1.value_reference);
+                        into.set_values.push(last_transfer[index]);
+                    }
+                }
+            }
+            if !into.set_vrs.is_empty() {
+                let (vrs, values) = (&into.set_vrs, &into.set_values);
+                let slave = &mut slaves[target];
+                timed(timings, target, || slave.set_reals(vrs, values))?;
+            }
+        }
+        for target in 0..self.slaves.len() {
+            for position in 0..self.inbound[target].other.len() {
+                let index = self.inbound[target].other[position];
+                changed |= self.transfer_other(index)?;
+            }
         }
         Ok(changed)
     }
 
-    fn transfer(&mut self, index: usize) -> Result<bool, ExecutionError> {
+    /// Moves the values of the connections into `target`: one read per source slave and one
+    /// write of all Real inputs; true if any value changed.
+    fn transfer_into(&mut self, target: usize) -> Result<bool, ExecutionError> {
+        let Execution {
+            slaves,
+            links,
+            inbound,
+            link_held,
+            last_transfer,
+            timings,
+            ..
+        } = self;
+        let inbound = &mut inbound[target];
+        let mut changed = false;
+        inbound.set_vrs.clear();
+        inbound.set_values.clear();
+        for group in &mut inbound.groups {
+            let source = &mut slaves[group.source];
+            timed(timings, group.source, || {
+                source.get_reals(&group.vrs, &mut group.values)
+            })?;
+            for (&index, &raw) in group.links.iter().zip(&group.values) {
+                let link = &links[index];
+                let value = link.factor * raw + link.offset;
+                // NaN before the first transfer: the first always counts as a change.
+                changed |= last_transfer[index] != value;
+                last_transfer[index] = value;
+                if !link_held[index] {
+                    inbound.set_vrs.push(link.to.1.value_reference);
+                    inbound.set_values.push(value);
+                }
+            }
+        }
+        if !inbound.set_vrs.is_empty() {
+            let (vrs, values) = (&inbound.set_vrs, &inbound.set_values);
+            let slave = &mut slaves[target];
+            timed(timings, target, || slave.set_reals(vrs, values))?;
+        }
+        for position in 0..self.inbound[target].other.len() {
+            let index = self.inbound[target].other[position];
+            changed |= self.transfer_other(index)?;
+        }
+        Ok(changed)
+    }
+
+    /// Moves one connection of a type other than Real.
+    fn transfer_other(&mut self, index: usize) -> Result<bool, ExecutionError> {
         let link = &self.links[index];
-        let (from, to) = (link.from.clone(), link.to.clone());
-        let (factor, offset) = (link.factor, link.offset);
-        let value = self.slaves[from.0].get(&from.1)?;
-        let value = match value {
-            Value::Real(v) => Value::Real(factor * v + offset),
-            other => other,
-        };
-        let key = (to.0, to.1.value_reference);
+        let (from, to) = (link.from.0, link.to.0);
+        let source = &mut self.slaves[from];
+        let value = timed(&mut self.timings, from, || source.get(&link.from.1))?;
         let number = value.as_f64();
-        let changed = self
-            .last_transfer
-            .get(&key)
-            .is_none_or(|last| *last != number);
-        self.last_transfer.insert(key, number);
-        if !self.held.contains_key(&key) {
-            self.slaves[to.0].set(&to.1, &value)?;
+        let changed = self.last_transfer[index] != number;
+        self.last_transfer[index] = number;
+        if !self.link_held[index] {
+            let target = &mut self.slaves[to];
+            timed(&mut self.timings, to, || target.set(&link.to.1, &value))?;
         }
         Ok(changed)
     }
 
     /// Re-applies the manipulator's overrides and biases after the connections wrote.
     fn apply_held(&mut self) -> Result<(), ExecutionError> {
-        let held: Vec<((usize, u32), (VariableRef, Held))> =
-            self.held.iter().map(|(k, v)| (*k, v.clone())).collect();
-        for ((slave, vr), (variable, held)) in held {
-            let value = match held {
-                Held::Override(value) => value,
+        let Execution {
+            slaves,
+            held,
+            last_transfer,
+            timings,
+            ..
+        } = self;
+        for entry in held.iter() {
+            let slave = &mut slaves[entry.slave];
+            let value = match &entry.held {
+                Held::Override(value) => value.clone(),
                 Held::Bias(bias) => {
-                    let base = match self.last_transfer.get(&(slave, vr)) {
-                        Some(v) => *v,
-                        None => self.slaves[slave].get(&variable)?.as_f64(),
+                    let base = match entry.link {
+                        Some(link) if !last_transfer[link].is_nan() => last_transfer[link],
+                        _ => timed(timings, entry.slave, || slave.get(&entry.variable))?.as_f64(),
                     };
                     Value::Real(base + bias)
                 }
             };
-            self.slaves[slave].set(&variable, &value)?;
+            timed(timings, entry.slave, || slave.set(&entry.variable, &value))?;
         }
         Ok(())
     }
@@ -469,33 +793,41 @@ impl Execution {
         // The step handed to the FMUs is the difference of the two points, so that their own
         // `t + h` lands exactly on the next point (libcosim does the same).
         let h = self.time_at(self.steps_done + 1) - time;
-        match self.algorithm.clone() {
-            Algorithm::Jacobi => {
-                self.apply_held()?;
-                for slave in &mut self.slaves {
-                    slave.set_time(time);
-                    slave.do_step(h)?;
-                }
-                self.transfer_all()?;
-            }
-            Algorithm::GaussSeidel(order) => {
-                for &index in &order {
-                    // Inputs of this slave from its sources, already stepped or not.
-                    for link in 0..self.links.len() {
-                        if self.links[link].to.0 == index {
-                            self.transfer(link)?;
-                        }
-                    }
-                    self.apply_held()?;
-                    self.slaves[index].set_time(time);
-                    self.slaves[index].do_step(h)?;
-                }
-                self.transfer_all()?;
-            }
-        }
+        // Taken out for the step so that the order is not copied every step.
+        let algorithm = std::mem::replace(&mut self.algorithm, Algorithm::Jacobi);
+        let stepped = self.step_with(&algorithm, time, h);
+        self.algorithm = algorithm;
+        stepped?;
         self.steps_done += 1;
         self.apply_held()?;
         Ok(())
+    }
+
+    fn step_with(&mut self, algorithm: &Algorithm, time: f64, h: f64) -> Result<(), ExecutionError> {
+        match algorithm {
+            Algorithm::Jacobi => {
+                self.apply_held()?;
+                for index in 0..self.slaves.len() {
+                    self.do_step(index, time, h)?;
+                }
+            }
+            Algorithm::GaussSeidel(order) => {
+                for &index in order {
+                    // Inputs of this slave from its sources, already stepped or not.
+                    self.transfer_into(index)?;
+                    self.apply_held()?;
+                    self.do_step(index, time, h)?;
+                }
+            }
+        }
+        self.transfer_all()?;
+        Ok(())
+    }
+
+    fn do_step(&mut self, index: usize, time: f64, h: f64) -> Result<(), ExecutionError> {
+        let slave = &mut self.slaves[index];
+        slave.set_time(time);
+        Ok(timed(&mut self.timings, index, || slave.do_step(h))?)
     }
 }
 
@@ -570,6 +902,7 @@ impl Manipulator for ScenarioManipulator {
 /// Records chosen variables at every communication point, in memory (written as fmpy's CSV).
 pub struct Recorder {
     probes: Vec<Probe>,
+    batches: Vec<RealBatch>,
     pub series: crate::results::TimeSeries,
 }
 
@@ -577,8 +910,31 @@ impl Recorder {
     pub fn new(probes: Vec<Probe>) -> Self {
         let mut names = vec!["time".to_string()];
         names.extend(probes.iter().map(|p| p.label.clone()));
+        // The Real probes of each slave are read in one call.
+        let mut batches: Vec<RealBatch> = Vec::new();
+        for (column, probe) in probes.iter().enumerate() {
+            if probe.variable.kind != ValueKind::Real {
+                continue;
+            }
+            let batch = match batches.iter().position(|b| b.slave == probe.slave) {
+                Some(b) => &mut batches[b],
+                None => {
+                    batches.push(RealBatch {
+                        slave: probe.slave,
+                        vrs: Vec::new(),
+                        columns: Vec::new(),
+                        values: Vec::new(),
+                    });
+                    batches.last_mut().expect("just pushed")
+                }
+            };
+            batch.vrs.push(probe.variable.value_reference);
+            batch.columns.push(column + 1);
+            batch.values.push(0.0);
+        }
         Recorder {
             probes,
+            batches,
             series: crate::results::TimeSeries::new(names),
         }
     }
@@ -586,14 +942,35 @@ impl Recorder {
 
 impl Observer for Recorder {
     fn observe(&mut self, time: f64, execution: &mut Execution) -> Result<(), ExecutionError> {
-        let mut row = Vec::with_capacity(self.probes.len() + 1);
-        row.push(time);
-        for probe in &self.probes {
-            row.push(execution.get(probe)?.as_f64());
+        if self.series.rows.capacity() == self.series.rows.len() {
+            // Room for the whole run at once, instead of doubling (and copying) as it grows.
+            let remaining = execution.remaining_steps().unwrap_or(0).saturating_add(1);
+            self.series.rows.reserve(remaining.min(1 << 24) as usize);
+        }
+        let mut row = vec![f64::NAN; self.probes.len() + 1];
+        row[0] = time;
+        for batch in &mut self.batches {
+            execution.get_reals(batch.slave, &batch.vrs, &mut batch.values)?;
+            for (&column, &value) in batch.columns.iter().zip(&batch.values) {
+                row[column] = value;
+            }
+        }
+        for (column, probe) in self.probes.iter().enumerate() {
+            if probe.variable.kind != ValueKind::Real {
+                row[column + 1] = execution.get(probe)?.as_f64();
+            }
         }
         self.series.rows.push(row);
         Ok(())
     }
+}
+
+/// Real variables of one slave read together, and the columns they go to.
+struct RealBatch {
+    slave: usize,
+    vrs: Vec<u32>,
+    columns: Vec<usize>,
+    values: Vec<f64>,
 }
 
 /// How a run ended.
@@ -617,6 +994,7 @@ pub fn run(
     let steps = ((stop - execution.start_time()) / execution.step_size() - 1e-9)
         .ceil()
         .max(0.0) as u64;
+    execution.planned_steps = Some(execution.steps_done() + steps);
     let observe = |execution: &mut Execution,
                    observers: &mut [&mut dyn Observer]|
      -> Result<(), ExecutionError> {
@@ -634,11 +1012,16 @@ pub fn run(
         };
     }
     for _ in 0..steps {
+        let started = execution.timings.is_some().then(Instant::now);
         let stepped = match manipulator {
             Some(ref mut m) => execution.step(Some(&mut **m)),
             None => execution.step(None),
         };
         let outcome = stepped.and_then(|()| observe(execution, observers));
+        if let (Some(started), Some(timings)) = (started, execution.timings.as_mut()) {
+            timings.total += started.elapsed();
+            timings.steps += 1;
+        }
         if let Err(failure) = outcome {
             return RunOutcome {
                 steps: execution.steps_done(),

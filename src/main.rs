@@ -43,6 +43,10 @@ enum Command {
         /// Also plot the recorded variables (PNG or SVG by extension).
         #[arg(long)]
         plot: Option<PathBuf>,
+        /// Measure the time inside each FMU's calls and the master's own time per
+        /// communication step, and print them (reading the clock adds a little to the run).
+        #[arg(long)]
+        timing: bool,
     },
     /// Run the paper's experiments (Fig. 8, A1-1, B6-1, B6-2, B6-3) from experiments/: CSVs,
     /// plots, metrics and an HTML report.
@@ -165,6 +169,7 @@ fn run(cli: Cli) -> Result<()> {
             output,
             variables,
             plot,
+            timing,
         } => run_system(&RunArgs {
             system,
             scenario,
@@ -175,6 +180,7 @@ fn run(cli: Cli) -> Result<()> {
             output,
             variables,
             plot,
+            timing,
         }),
         Command::Inspect { path } => inspect(&path),
         Command::Experiments { dir, out, step } => experiments(&dir, &out, step),
@@ -222,6 +228,7 @@ struct RunArgs {
     output: PathBuf,
     variables: Vec<String>,
     plot: Option<PathBuf>,
+    timing: bool,
 }
 
 fn run_system(args: &RunArgs) -> Result<()> {
@@ -293,6 +300,9 @@ fn run_system(args: &RunArgs) -> Result<()> {
             .collect::<Result<Vec<_>, _>>()?
     };
     execution.initialize(&parameters)?;
+    if args.timing {
+        execution.measure_time();
+    }
     let mut recorder = Recorder::new(probes);
     let bar = ProgressBar::new(((stop - execution.start_time()) / args.step).ceil() as u64);
     let started = std::time::Instant::now();
@@ -310,16 +320,24 @@ fn run_system(args: &RunArgs) -> Result<()> {
             stop,
             manipulator,
             &mut [&mut recorder],
-            |t| {
-                bar.inc(1);
-                if bar.position() % 100 == 0 {
-                    bar.set_message(format!("t = {t:.1} s"));
+            {
+                let (bar, mut steps) = (&bar, 0_u64);
+                move |t| {
+                    // Every step would cost a clock read in the bar: update it now and then.
+                    steps += 1;
+                    if steps % 1000 == 0 {
+                        bar.set_position(steps);
+                        bar.set_message(format!("t = {t:.1} s"));
+                    }
                 }
             },
         )
     };
     bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
+    if let Some(timings) = execution.timings() {
+        print!("{}", timing_table(execution.slave_names(), timings));
+    }
     create_parent(&args.output)?;
     recorder
         .series
@@ -346,6 +364,40 @@ fn run_system(args: &RunArgs) -> Result<()> {
             args.output.display()
         )),
     }
+}
+
+/// Per communication step: the time inside each FMU's calls and the master's own time.
+fn timing_table(names: &[String], timings: &ship_cosim::execution::Timings) -> String {
+    let steps = timings.steps.max(1) as f64;
+    let total = timings.corrected_total().as_secs_f64().max(1e-12);
+    let per_step = |d: std::time::Duration| d.as_secs_f64() / steps * 1e6;
+    let mut table = String::from(
+        "| part | time per step (us) | share | calls per step |\n|---|---|---|---|\n",
+    );
+    for (index, name) in names.iter().enumerate() {
+        let spent = timings.fmu(index);
+        table += &format!(
+            "| FMU {name} | {:.3} | {:.1} % | {:.1} |\n",
+            per_step(spent),
+            100.0 * spent.as_secs_f64() / total,
+            timings.calls[index] as f64 / steps
+        );
+    }
+    let master = timings.master();
+    table += &format!(
+        "| master (outside the FMU calls) | {:.3} | {:.1} % | |\n| whole step | {:.3} | 100 % | |\n",
+        per_step(master),
+        100.0 * master.as_secs_f64() / total,
+        per_step(timings.corrected_total())
+    );
+    table += &format!(
+        "\nThe clock's own cost, calibrated and subtracted: {:.1} ns inside and {:.1} ns outside \
+         each timed call; measured whole step before subtraction {:.3} us.\n",
+        timings.clock_inside.as_secs_f64() * 1e9,
+        timings.clock_outside.as_secs_f64() * 1e9,
+        per_step(timings.total)
+    );
+    table
 }
 
 fn experiments(dir: &std::path::Path, out: &std::path::Path, step: f64) -> Result<()> {

@@ -128,9 +128,18 @@ impl TimeSeries {
         let mut out = std::io::BufWriter::new(file);
         let header: Vec<String> = self.names.iter().map(|n| format!("\"{n}\"")).collect();
         writeln!(out, "{}", header.join(",")).map_err(io)?;
+        // Shortest round-trip digits (ryu), written straight into the buffer: at 10^5 rows and
+        // more, formatting is a noticeable share of a run.
+        let mut digits = ryu::Buffer::new();
         for row in &self.rows {
-            let cells: Vec<String> = row.iter().map(|v| format!("{v:?}")).collect();
-            writeln!(out, "{}", cells.join(",")).map_err(io)?;
+            for (column, value) in row.iter().enumerate() {
+                if column > 0 {
+                    out.write_all(b",").map_err(io)?;
+                }
+                out.write_all(digits.format(*value).as_bytes())
+                    .map_err(io)?;
+            }
+            out.write_all(b"\n").map_err(io)?;
         }
         out.flush().map_err(io)
     }
