@@ -146,7 +146,10 @@ impl Timings {
 
     /// The whole of the measured steps without the clock's cost.
     pub fn corrected_total(&self) -> Duration {
-        self.master() + (0..self.in_fmu.len()).map(|i| self.fmu(i)).sum::<Duration>()
+        self.master()
+            + (0..self.in_fmu.len())
+                .map(|i| self.fmu(i))
+                .sum::<Duration>()
     }
 }
 
@@ -659,7 +662,9 @@ impl Execution {
                 continue;
             }
             let slave = &mut slaves[source];
-            timed(timings, source, || slave.get_reals(&out.vrs, &mut out.values))?;
+            timed(timings, source, || {
+                slave.get_reals(&out.vrs, &mut out.values)
+            })?;
             for (&index, &raw) in out.links.iter().zip(&out.values) {
                 let link = &links[index];
                 let value = link.factor * raw + link.offset;
@@ -803,7 +808,12 @@ impl Execution {
         Ok(())
     }
 
-    fn step_with(&mut self, algorithm: &Algorithm, time: f64, h: f64) -> Result<(), ExecutionError> {
+    fn step_with(
+        &mut self,
+        algorithm: &Algorithm,
+        time: f64,
+        h: f64,
+    ) -> Result<(), ExecutionError> {
         match algorithm {
             Algorithm::Jacobi => {
                 self.apply_held()?;

@@ -315,23 +315,17 @@ fn run_system(args: &RunArgs) -> Result<()> {
         let manipulator = manipulator
             .as_mut()
             .map(|(m, _)| m as &mut dyn execution::Manipulator);
-        execution::run(
-            &mut execution,
-            stop,
-            manipulator,
-            &mut [&mut recorder],
-            {
-                let (bar, mut steps) = (&bar, 0_u64);
-                move |t| {
-                    // Every step would cost a clock read in the bar: update it now and then.
-                    steps += 1;
-                    if steps % 1000 == 0 {
-                        bar.set_position(steps);
-                        bar.set_message(format!("t = {t:.1} s"));
-                    }
+        execution::run(&mut execution, stop, manipulator, &mut [&mut recorder], {
+            let (bar, mut steps) = (&bar, 0_u64);
+            move |t| {
+                // Every step would cost a clock read in the bar: update it now and then.
+                steps += 1;
+                if steps % 1000 == 0 {
+                    bar.set_position(steps);
+                    bar.set_message(format!("t = {t:.1} s"));
                 }
-            },
-        )
+            }
+        })
     };
     bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
@@ -371,9 +365,8 @@ fn timing_table(names: &[String], timings: &ship_cosim::execution::Timings) -> S
     let steps = timings.steps.max(1) as f64;
     let total = timings.corrected_total().as_secs_f64().max(1e-12);
     let per_step = |d: std::time::Duration| d.as_secs_f64() / steps * 1e6;
-    let mut table = String::from(
-        "| part | time per step (us) | share | calls per step |\n|---|---|---|---|\n",
-    );
+    let mut table =
+        String::from("| part | time per step (us) | share | calls per step |\n|---|---|---|---|\n");
     for (index, name) in names.iter().enumerate() {
         let spent = timings.fmu(index);
         table += &format!(

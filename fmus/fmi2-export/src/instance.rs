@@ -414,16 +414,18 @@ impl<M: Fmu> Instance<M> {
         apply: impl Fn(&mut M, u32, T) -> Result<(), crate::ModelError>,
     ) -> Result<(), Status> {
         self.call(function, |this| {
-            let mut variables = Vec::with_capacity(vrs.len());
             for (vr, value) in vrs.iter().zip(values) {
                 let variable = Self::variable(kind, *vr)?;
                 this.check_settable(variable)?;
                 check(variable, *value)?;
-                variables.push(variable);
             }
-            for ((variable, vr), value) in variables.iter().zip(vrs).zip(values) {
-                apply(&mut this.model, *vr, *value)
-                    .map_err(|e| format!("variable \"{}\": {e}", variable.name))?;
+            // The second pass looks the variables up again (one index each) rather than
+            // keeping them in a vector allocated on every call.
+            for (vr, value) in vrs.iter().zip(values) {
+                apply(&mut this.model, *vr, *value).map_err(|e| {
+                    let name = Self::variable(kind, *vr).map_or("?", |v| v.name);
+                    format!("variable \"{name}\": {e}")
+                })?;
             }
             Ok(())
         })

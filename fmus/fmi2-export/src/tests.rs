@@ -131,6 +131,7 @@ static INFO: std::sync::LazyLock<ModelInfo> = std::sync::LazyLock::new(|| ModelI
     guid: "{test-guid}",
     variables: VARIABLES.as_slice(),
     log_categories: &["logEvents", "logCalls", "logStatusError"],
+    by_reference: [None; 4],
 });
 
 impl Fmu for Integrator {

@@ -118,7 +118,7 @@ pub fn generate(description: &ModelDescription, path: &str) -> Result<String, Co
     let _ = writeln!(out, "    model_identifier: MODEL_IDENTIFIER,");
     let _ = writeln!(out, "    guid: GUID,");
     let _ = writeln!(out, "    variables: &[");
-    for variable in variables {
+    for variable in &variables {
         let (kind, start, min, max) = match &variable.value {
             VariableValue::Real(r) => (
                 "Real",
@@ -170,6 +170,36 @@ pub fn generate(description: &ModelDescription, path: &str) -> Result<String, Co
     let _ = writeln!(out, "    log_categories: &[");
     for category in &description.log_categories.categories {
         let _ = writeln!(out, "        {:?},", category.name);
+    }
+    let _ = writeln!(out, "    ],");
+    let _ = writeln!(out, "    by_reference: [");
+    for kind in crate::ValueKind::ALL {
+        let of_kind: Vec<(usize, u32)> = variables
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.kind() == kind)
+            .map(|(position, v)| (position, v.value_reference))
+            .collect();
+        let largest = of_kind.iter().map(|(_, vr)| *vr).max();
+        match largest {
+            Some(largest)
+                if largest <= crate::info::MAX_INDEXED_REFERENCE
+                    && variables.len() < usize::from(u16::MAX) =>
+            {
+                let mut table = vec![0_usize; largest as usize + 1];
+                for (position, vr) in of_kind {
+                    table[vr as usize] = position + 1;
+                }
+                let cells: Vec<String> = table.iter().map(usize::to_string).collect();
+                let _ = writeln!(out, "        Some(&[{}]),", cells.join(", "));
+            }
+            Some(_) => {
+                let _ = writeln!(out, "        None,");
+            }
+            None => {
+                let _ = writeln!(out, "        Some(&[]),");
+            }
+        }
     }
     let _ = writeln!(out, "    ],");
     let _ = writeln!(out, "}};");

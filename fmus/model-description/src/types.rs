@@ -270,6 +270,21 @@ pub enum ValueKind {
     String,
 }
 
+impl ValueKind {
+    /// The four kinds in declaration order.
+    pub const ALL: [ValueKind; 4] = [
+        ValueKind::Real,
+        ValueKind::Integer,
+        ValueKind::Boolean,
+        ValueKind::String,
+    ];
+
+    /// Position in [`ValueKind::ALL`].
+    pub fn index(self) -> usize {
+        self as usize
+    }
+}
+
 impl std::fmt::Display for ValueKind {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(match self {

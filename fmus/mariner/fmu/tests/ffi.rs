@@ -365,3 +365,10 @@ fn leaving_the_valid_range_terminates_the_simulation() {
     assert_eq!(i.terminate(), OK, "{}", i.last_error());
     assert_eq!(i.do_step(0.0, 0.1), ERROR, "no further steps");
 }
+
+#[test]
+fn the_variable_tables_agree_with_a_search_of_the_model_description() {
+    mariner_fmu::MODEL_INFO
+        .verify_index()
+        .expect("direct tables and binary search agree");
+}

@@ -166,3 +166,10 @@ fn the_paper_switches_change_during_a_run() {
     assert_eq!(i.get_real(&[C]).unwrap()[0], 0.0);
     assert_eq!(i.set_integer(&[0], &[3]), ERROR, "only C1 and C2 exist");
 }
+
+#[test]
+fn the_variable_tables_agree_with_a_search_of_the_model_description() {
+    rcs_controller_fmu::MODEL_INFO
+        .verify_index()
+        .expect("direct tables and binary search agree");
+}

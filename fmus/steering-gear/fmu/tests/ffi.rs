@@ -101,3 +101,10 @@ fn fault_parameters_are_tunable_during_the_run() {
     let speed = (after - before).to_degrees() / 1.0;
     assert!((speed - 1.2).abs() < 1e-9, "telemotor speed {speed} deg/s");
 }
+
+#[test]
+fn the_variable_tables_agree_with_a_search_of_the_model_description() {
+    steering_gear_fmu::MODEL_INFO
+        .verify_index()
+        .expect("direct tables and binary search agree");
+}
