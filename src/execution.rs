@@ -613,6 +613,23 @@ impl Execution {
         }
     }
 
+    /// Resets every FMU (`fmi2Reset`) and the master's own state, so that the same loaded
+    /// system runs again from `initialize` (a sweep runs many scenarios on one load).
+    pub fn reset(&mut self) -> Result<(), ExecutionError> {
+        for slave in &mut self.slaves {
+            slave.reset()?;
+        }
+        self.steps_done = 0;
+        self.planned_steps = None;
+        self.held.clear();
+        self.link_held.fill(false);
+        self.last_transfer.fill(f64::NAN);
+        if self.timings.is_some() {
+            self.timings = Some(Timings::calibrated(self.slaves.len()));
+        }
+        Ok(())
+    }
+
     /// Initialisation mode: parameters, then the connections propagated until the inputs no
     /// longer change (at most as many passes as there are slaves, plus one), then exit.
     pub fn initialize(
@@ -878,6 +895,19 @@ impl ScenarioManipulator {
             next: 0,
             fired: Vec::new(),
         })
+    }
+}
+
+impl ScenarioManipulator {
+    /// Events already resolved against the system: (time, slave, variable, action), in any
+    /// order (sorted here by time; equal times keep their order).
+    pub fn from_events(mut events: Vec<(f64, usize, VariableRef, Action)>) -> Self {
+        events.sort_by(|a, b| a.0.total_cmp(&b.0));
+        ScenarioManipulator {
+            events,
+            next: 0,
+            fired: Vec::new(),
+        }
     }
 }
 

@@ -1,5 +1,6 @@
-//! The master side of the fault-tolerant ship steering co-simulation kit: results in fmpy's CSV
-//! format and plots (more layers — system loading, algorithms, scenarios — grow here).
+//! The master side of the fault-tolerant ship steering co-simulation kit: SSP systems loaded
+//! with the `fmi` crate, fixed-step co-simulation (Jacobi, Gauss-Seidel) with OSP scenarios,
+//! the paper's experiments, parallel parameter sweeps, results in fmpy's CSV format and plots.
 
 pub mod execution;
 pub mod experiments;
@@ -9,3 +10,4 @@ pub mod results;
 pub mod scenario;
 pub mod slave;
 pub mod ssp;
+pub mod sweep;

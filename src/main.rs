@@ -61,6 +61,21 @@ enum Command {
         #[arg(long, default_value_t = 0.1)]
         step: f64,
     },
+    /// Run a grid of scenarios (fault factors and times, compensator settings, course
+    /// changes...) in parallel, each scored with the closed-loop metrics: one CSV and a heat map.
+    Sweep {
+        /// The sweep file (YAML or JSON): the system, the stop time and the axes.
+        spec: PathBuf,
+        /// Worker threads (default: one per core).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Output folder for sweep.csv and the heat map.
+        #[arg(long, default_value = "out/sweep")]
+        out: PathBuf,
+        /// Heat map of this metric (default: the sweep file's, else command_total_variation_deg).
+        #[arg(long)]
+        metric: Option<String>,
+    },
     /// Show an FMU's variables with units, or a system's components and connections.
     Inspect {
         /// An .fmu, or a system (.ssd, .ssp, folder).
@@ -183,6 +198,12 @@ fn run(cli: Cli) -> Result<()> {
             timing,
         }),
         Command::Inspect { path } => inspect(&path),
+        Command::Sweep {
+            spec,
+            jobs,
+            out,
+            metric,
+        } => sweep(&spec, jobs, &out, metric),
         Command::Experiments { dir, out, step } => experiments(&dir, &out, step),
         Command::Anfis(AnfisCommand::Data {
             out,
@@ -391,6 +412,75 @@ fn timing_table(names: &[String], timings: &ship_cosim::execution::Timings) -> S
         per_step(timings.total)
     );
     table
+}
+
+fn sweep(
+    spec: &std::path::Path,
+    jobs: Option<usize>,
+    out: &std::path::Path,
+    metric: Option<String>,
+) -> Result<()> {
+    use ship_cosim::sweep::{self, METRICS, Sweep};
+    let mut grid = Sweep::from_path(spec)?;
+    if let Some(metric) = metric {
+        anyhow::ensure!(
+            METRICS.iter().any(|(n, _)| *n == metric),
+            "--metric {metric}: the metrics are {}",
+            METRICS.map(|(n, _)| n).join(", ")
+        );
+        match grid.heat_map.as_mut() {
+            Some(map) => map.metric = metric,
+            None => anyhow::bail!(
+                "--metric: {} has no heatmap (x and y axes) to draw it on",
+                spec.display()
+            ),
+        }
+    }
+    let threads = jobs.unwrap_or_else(|| {
+        std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+    });
+    anyhow::ensure!(threads >= 1, "--jobs must be at least 1");
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let count = grid.len();
+    let bar = ProgressBar::new(count as u64);
+    bar.set_style(
+        ProgressStyle::with_template("sweeping [{bar:40}] {pos}/{len} scenarios")
+            .expect("a valid template")
+            .progress_chars("=> "),
+    );
+    let started = std::time::Instant::now();
+    let rows = sweep::run(&grid, threads, |done| bar.set_position(done as u64))?;
+    let seconds = started.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    let csv = out.join("sweep.csv");
+    sweep::write_csv(&grid, &rows, &csv)?;
+    let failed: Vec<_> = rows.iter().filter(|r| r.outcome.is_err()).collect();
+    if let Some(map) = &grid.heat_map {
+        for extension in ["png", "svg"] {
+            let path = out.join(format!("heatmap-{}.{extension}", map.metric));
+            sweep::draw_heat_map(&grid, map, &rows, &path)?;
+        }
+    }
+    let simulated = count as f64 * grid.stop;
+    println!(
+        "ran {count} scenarios of {} s on {threads} threads in {seconds:.3} s: {:.1} scenarios/s, \
+         real-time factor {:.0}; {} failed; results in {}",
+        grid.stop,
+        count as f64 / seconds,
+        simulated / seconds,
+        failed.len(),
+        csv.display()
+    );
+    if let Some(first) = failed.first() {
+        let error = first.outcome.as_ref().err().cloned().unwrap_or_default();
+        anyhow::bail!(
+            "{} of {count} scenarios failed (the first, scenario {}: {error}); the others are in {}",
+            failed.len(),
+            first.index,
+            csv.display()
+        );
+    }
+    Ok(())
 }
 
 fn experiments(dir: &std::path::Path, out: &std::path::Path, step: f64) -> Result<()> {

@@ -259,6 +259,162 @@ fn draw_track<DB: DrawingBackend>(
     Ok(())
 }
 
+/// A heat map: `values[row][column]` over the levels of two swept quantities (`NaN` cells are
+/// left grey), each cell labelled with its value, with a colour scale beside it.
+pub struct HeatMap<'a> {
+    pub title: &'a str,
+    pub x_label: &'a str,
+    pub y_label: &'a str,
+    pub x_levels: &'a [String],
+    pub y_levels: &'a [String],
+    pub values: &'a [Vec<f64>],
+    pub metric: &'a str,
+}
+
+pub fn heat_map(path: &Path, map: &HeatMap<'_>) -> Result<(), PlotError> {
+    if map.x_levels.is_empty() || map.y_levels.is_empty() {
+        return Err(PlotError::Empty {
+            path: path.display().to_string(),
+            what: "no levels".into(),
+        });
+    }
+    let error = |message: String| PlotError::Draw {
+        path: path.display().to_string(),
+        message,
+    };
+    let size = (
+        (180 + 70 * map.x_levels.len() as u32).clamp(640, 1800),
+        (160 + 44 * map.y_levels.len() as u32).clamp(420, 1400),
+    );
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("png") => {
+            let root = BitMapBackend::new(path, size).into_drawing_area();
+            draw_heat_map(&root, map).map_err(error)?;
+            root.present().map_err(|e| error(e.to_string()))
+        }
+        Some("svg") => {
+            let root = SVGBackend::new(path, size).into_drawing_area();
+            draw_heat_map(&root, map).map_err(error)?;
+            root.present().map_err(|e| error(e.to_string()))
+        }
+        _ => Err(PlotError::Extension {
+            path: path.display().to_string(),
+        }),
+    }
+}
+
+fn draw_heat_map<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    map: &HeatMap<'_>,
+) -> DrawResult {
+    use plotters::style::colors::colormaps::ViridisRGB;
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let (width, _) = root.dim_in_pixel();
+    let (plot_area, scale_area) = root.split_horizontally(width.saturating_sub(110));
+    let finite = map.values.iter().flatten().filter(|v| v.is_finite());
+    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+        (lo.min(v), hi.max(v))
+    });
+    let (lo, hi) = if lo.is_finite() {
+        (lo, hi.max(lo + 1e-12))
+    } else {
+        (0.0, 1.0)
+    };
+    let colour = |v: f64| -> RGBColor {
+        if v.is_finite() {
+            ViridisRGB::get_color_normalized(v, lo, hi)
+        } else {
+            RGBColor(200, 200, 200)
+        }
+    };
+    let (columns, rows) = (map.x_levels.len(), map.y_levels.len());
+    let mut chart = ChartBuilder::on(&plot_area)
+        .caption(map.title, ("sans-serif", 20))
+        .margin(10)
+        .x_label_area_size(44)
+        .y_label_area_size(80)
+        .build_cartesian_2d(0.0..columns as f64, 0.0..rows as f64)
+        .map_err(e)?;
+    let x_levels = map.x_levels.to_vec();
+    let y_levels = map.y_levels.to_vec();
+    let label = |levels: &[String], v: f64| -> String {
+        let index = v - 0.5;
+        if index >= 0.0 && index.fract().abs() < 1e-9 {
+            levels.get(index as usize).cloned().unwrap_or_default()
+        } else {
+            String::new()
+        }
+    };
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(map.x_label)
+        .y_desc(map.y_label)
+        .x_labels(2 * columns + 1)
+        .y_labels(2 * rows + 1)
+        .x_label_formatter(&|v| label(&x_levels, *v))
+        .y_label_formatter(&|v| label(&y_levels, *v))
+        .draw()
+        .map_err(e)?;
+    for (row, values) in map.values.iter().enumerate() {
+        for (column, &value) in values.iter().enumerate() {
+            let (x, y) = (column as f64, row as f64);
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(x, y), (x + 1.0, y + 1.0)],
+                    colour(value).filled(),
+                )))
+                .map_err(e)?;
+            let bright = value.is_finite() && (value - lo) / (hi - lo) > 0.6;
+            let text_colour = if bright { BLACK } else { WHITE };
+            let text = if value.is_finite() {
+                format!("{value:.3}")
+            } else {
+                "-".into()
+            };
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    text,
+                    (x + 0.5, y + 0.5),
+                    ("sans-serif", 12).into_font().color(&text_colour).pos(
+                        plotters::style::text_anchor::Pos::new(
+                            plotters::style::text_anchor::HPos::Center,
+                            plotters::style::text_anchor::VPos::Center,
+                        ),
+                    ),
+                )))
+                .map_err(e)?;
+        }
+    }
+    // The colour scale.
+    let mut scale = ChartBuilder::on(&scale_area)
+        .margin_top(40)
+        .margin_bottom(54)
+        .margin_right(10)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..1.0, lo..hi)
+        .map_err(e)?;
+    scale
+        .configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_desc(map.metric)
+        .draw()
+        .map_err(e)?;
+    let bands = 64;
+    scale
+        .draw_series((0..bands).map(|k| {
+            let (a, b) = (
+                lo + (hi - lo) * k as f64 / bands as f64,
+                lo + (hi - lo) * (k + 1) as f64 / bands as f64,
+            );
+            Rectangle::new([(0.0, a), (1.0, b)], colour(0.5 * (a + b)).filled())
+        }))
+        .map_err(e)?;
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -288,6 +444,22 @@ mod tests {
             stacked(&dir.join("a.jpg"), "t", "t", &panels),
             Err(PlotError::Extension { .. })
         ));
+        let levels = vec!["0.1".to_string(), "0.5".to_string(), "1".to_string()];
+        let values = vec![vec![1.0, 2.0, f64::NAN], vec![0.5, 3.0, 4.0]];
+        let map = HeatMap {
+            title: "map",
+            x_label: "f1",
+            y_label: "f2",
+            x_levels: &levels,
+            y_levels: &levels[..2],
+            values: &values,
+            metric: "overshoot (deg)",
+        };
+        for name in ["h.png", "h.svg"] {
+            let path = dir.join(name);
+            heat_map(&path, &map).unwrap();
+            assert!(std::fs::metadata(&path).unwrap().len() > 1000, "{name}");
+        }
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

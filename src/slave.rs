@@ -226,6 +226,12 @@ impl Slave {
         self.call("fmi2ExitInitializationMode", result)
     }
 
+    /// `fmi2Reset`: back to the state after instantiation, every variable at its start value.
+    pub fn reset(&mut self) -> Result<(), SlaveError> {
+        let result = self.instance.reset().map(drop);
+        self.call("fmi2Reset", result)
+    }
+
     pub fn terminate(&mut self) -> Result<(), SlaveError> {
         let result = self.instance.terminate().map(drop);
         self.call("fmi2Terminate", result)

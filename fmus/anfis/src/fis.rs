@@ -146,6 +146,9 @@ fn check_mf(input: usize, mf: usize, m: &BellMf) -> Result<(), AnfisError> {
     Ok(())
 }
 
+/// Up to this many membership functions and rules, [`Anfis::eval`] works on the stack.
+const EVAL_ON_STACK: usize = 64;
+
 /// Multiply a tensor (mixed radix, last index fastest) by a new trailing factor.
 #[inline]
 pub(crate) fn kron_extend(out: &mut Vec<f64>, prev: &[f64], factor: &[f64]) {
@@ -517,10 +520,53 @@ impl Anfis {
     /// If `x.len() != self.n_inputs()`.
     pub fn eval(&self, x: &[f64]) -> f64 {
         self.check_len(x);
+        if self.n_mfs() <= EVAL_ON_STACK && self.n_rules() <= EVAL_ON_STACK {
+            return self.eval_on_stack(x);
+        }
         match self.firing(x) {
             Some(f) => self.weighted_output(x, &f.wbar),
             None => self.no_firing_output(),
         }
+    }
+
+    /// [`Anfis::eval`] for small FIS without a heap allocation (it runs every controller
+    /// sample inside the FMU): the same operations in the same order as [`Anfis::firing`],
+    /// so the same bits.
+    fn eval_on_stack(&self, x: &[f64]) -> f64 {
+        let mut nu = [0.0; EVAL_ON_STACK];
+        let mut filled = 0;
+        for (inp, &xj) in self.inputs.iter().zip(x) {
+            let start = filled;
+            let mut s = 0.0;
+            for mf in &inp.mfs {
+                let mu = mf.eval(xj);
+                s += mu;
+                nu[filled] = mu;
+                filled += 1;
+            }
+            if s == 0.0 {
+                return self.no_firing_output();
+            }
+            for v in &mut nu[start..filled] {
+                *v /= s;
+            }
+        }
+        let (mut wbar, mut next) = ([0.0; EVAL_ON_STACK], [0.0; EVAL_ON_STACK]);
+        wbar[0] = 1.0;
+        let (mut rules, mut off) = (1, 0);
+        for inp in &self.inputs {
+            let m = inp.mfs.len();
+            let factor = &nu[off..off + m];
+            for (i, &p) in wbar[..rules].iter().enumerate() {
+                for (l, &f) in factor.iter().enumerate() {
+                    next[i * m + l] = p * f;
+                }
+            }
+            std::mem::swap(&mut wbar, &mut next);
+            rules *= m;
+            off += m;
+        }
+        self.weighted_output(x, &wbar[..rules])
     }
 
     /// Evaluate many row-major input vectors (`n_inputs` values per row).
@@ -632,5 +678,50 @@ impl Anfis {
             }
         }
         (y, grad)
+    }
+}
+
+#[cfg(test)]
+mod eval_tests {
+    use super::*;
+
+    /// The stack path of `eval` must give the bits of the allocating path it replaces.
+    #[test]
+    fn eval_on_the_stack_gives_the_bits_of_the_firing_path() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../identification/steering_gear_anfis.json"
+        );
+        let text = std::fs::read_to_string(path).expect("the trained identifier");
+        let fis = Anfis::from_json(&text).expect("a valid FIS");
+        assert!(fis.n_rules() <= EVAL_ON_STACK);
+        let mut state = 0x2002_u64;
+        let mut uniform = |lo: f64, hi: f64| {
+            // xorshift64*: deterministic inputs without a dependency.
+            state ^= state >> 12;
+            state ^= state << 25;
+            state ^= state >> 27;
+            let unit =
+                (state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64;
+            lo + (hi - lo) * unit
+        };
+        for _ in 0..20_000 {
+            let x: Vec<f64> = fis
+                .inputs()
+                .iter()
+                .map(|i| {
+                    let span = i.range[1] - i.range[0];
+                    uniform(i.range[0] - 0.2 * span, i.range[1] + 0.2 * span)
+                })
+                .collect();
+            let reference = match fis.firing(&x) {
+                Some(f) => fis.weighted_output(&x, &f.wbar),
+                None => fis.no_firing_output(),
+            };
+            assert_eq!(fis.eval(&x).to_bits(), reference.to_bits(), "x = {x:?}");
+        }
+        let far = vec![f64::INFINITY; fis.n_inputs()];
+        assert_eq!(fis.eval(&far).to_bits(), fis.no_firing_output().to_bits());
+        assert!(fis.eval(&vec![f64::NAN; fis.n_inputs()]).is_nan());
     }
 }
