@@ -131,41 +131,8 @@ enum AnfisCommand {
     },
 }
 
-/// FMU log messages arrive through the `log` crate (the `fmi` crate's callback): print them,
-/// naming the instance. Our FMUs send OK-status messages only when debug logging is on, so
-/// what arrives is warnings, errors and the reasons of discarded steps (mapped to trace).
-struct FmuLogger;
-
-impl log::Log for FmuLogger {
-    fn enabled(&self, metadata: &log::Metadata<'_>) -> bool {
-        metadata.level() <= log::Level::Trace
-    }
-
-    fn log(&self, record: &log::Record<'_>) {
-        // The FMUs' own messages come from fmi-sys's callback ("logger"); the fmi crate's
-        // internal tracing is shown only from warnings up.
-        let from_fmu = record.module_path() == Some("logger");
-        if from_fmu || record.level() <= log::Level::Warn {
-            // fmi-sys maps fmi2Discard to the trace level.
-            let level = match record.level() {
-                log::Level::Trace if from_fmu => "discard".to_string(),
-                level => level.as_str().to_lowercase(),
-            };
-            eprintln!(
-                "ship-cosim: FMU \"{}\" {level}: {}",
-                record.target(),
-                record.args()
-            );
-        }
-    }
-
-    fn flush(&self) {}
-}
-
-static LOGGER: FmuLogger = FmuLogger;
-
 fn main() {
-    let _ = log::set_logger(&LOGGER).map(|()| log::set_max_level(log::LevelFilter::Trace));
+    ship_cosim::slave::install_logger(true);
     if let Err(error) = run(Cli::parse()) {
         eprintln!("ship-cosim: error: {error:#}");
         std::process::exit(1);
@@ -448,6 +415,9 @@ fn sweep(
             .expect("a valid template")
             .progress_chars("=> "),
     );
+    // The reasons of failed scenarios go to the CSV; printed, thousands of them would bury
+    // the progress bar.
+    ship_cosim::slave::print_fmu_messages(false);
     let started = std::time::Instant::now();
     let rows = sweep::run(&grid, threads, |done| bar.set_position(done as u64))?;
     let seconds = started.elapsed().as_secs_f64();

@@ -9,7 +9,9 @@ use fmi::fmi2::Fmi2Error;
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, Instance};
 use model_description::{Causality, ModelDescription, ValueKind, Variability};
+use std::cell::RefCell;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Why an FMU could not be loaded or driven.
 #[derive(Debug, thiserror::Error)]
@@ -33,9 +35,100 @@ pub enum SlaveError {
         expected: ValueKind,
     },
     #[error(
-        "FMU \"{instance}\": the step to t = {time} s was discarded and the FMU terminated the simulation"
+        "FMU \"{instance}\": the step to t = {time} s was discarded and the FMU terminated the simulation{reason}"
     )]
-    Terminated { instance: String, time: f64 },
+    Terminated {
+        instance: String,
+        time: f64,
+        /// ": " and the reason the FMU logged, or empty.
+        reason: String,
+    },
+}
+
+thread_local! {
+    /// The latest error (or discard reason) each FMU instance logged on this thread. FMUs log
+    /// from inside the call that fails, on the caller's thread, so the reason can be attached
+    /// to the error of that call, even with many instances of the same name on other threads.
+    static LOGGED: RefCell<Vec<(String, String)>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Whether [`FmuLogger`] prints the FMUs' messages (besides keeping their errors for the
+/// errors of the calls).
+static PRINT_FMU_MESSAGES: AtomicBool = AtomicBool::new(true);
+
+/// Keeps `message` as the latest error of `instance` on this thread.
+fn note_logged(instance: &str, message: String) {
+    LOGGED.with_borrow_mut(
+        |logged| match logged.iter_mut().find(|(i, _)| i == instance) {
+            Some(entry) => entry.1 = message,
+            None => {
+                if logged.len() >= 256 {
+                    logged.remove(0);
+                }
+                logged.push((instance.to_string(), message));
+            }
+        },
+    );
+}
+
+/// The latest error `instance` logged on this thread, taken out.
+fn take_logged(instance: &str) -> Option<String> {
+    LOGGED.with_borrow_mut(|logged| {
+        let position = logged.iter().position(|(i, _)| i == instance)?;
+        Some(logged.swap_remove(position).1)
+    })
+}
+
+/// FMU log messages arrive through the `log` crate (the `fmi` crate's callback). This logger
+/// keeps each instance's latest error for the error of the failing call and prints the
+/// messages, naming the instance, unless [`print_fmu_messages`] turned that off. Our FMUs
+/// send OK-status messages only when debug logging is on, so what arrives is warnings, errors
+/// and the reasons of discarded steps.
+pub struct FmuLogger;
+
+impl log::Log for FmuLogger {
+    fn enabled(&self, metadata: &log::Metadata<'_>) -> bool {
+        metadata.level() <= log::Level::Trace
+    }
+
+    fn log(&self, record: &log::Record<'_>) {
+        // The FMUs' own messages come from fmi-sys's callback ("logger"); the fmi crate's
+        // internal tracing is shown only from warnings up.
+        let from_fmu = record.module_path() == Some("logger");
+        // fmi-sys maps fmi2Error and fmi2Fatal to the error level, fmi2Discard to trace.
+        if from_fmu && matches!(record.level(), log::Level::Error | log::Level::Trace) {
+            note_logged(record.target(), record.args().to_string());
+        }
+        if (from_fmu || record.level() <= log::Level::Warn)
+            && PRINT_FMU_MESSAGES.load(Ordering::Relaxed)
+        {
+            let level = match record.level() {
+                log::Level::Trace if from_fmu => "discard".to_string(),
+                level => level.as_str().to_lowercase(),
+            };
+            eprintln!(
+                "ship-cosim: FMU \"{}\" {level}: {}",
+                record.target(),
+                record.args()
+            );
+        }
+    }
+
+    fn flush(&self) {}
+}
+
+static LOGGER: FmuLogger = FmuLogger;
+
+/// Installs [`FmuLogger`] as the `log` crate's logger (once per process; later calls only
+/// switch printing).
+pub fn install_logger(print: bool) {
+    print_fmu_messages(print);
+    let _ = log::set_logger(&LOGGER).map(|()| log::set_max_level(log::LevelFilter::Trace));
+}
+
+/// Turns printing of the FMUs' messages on or off.
+pub fn print_fmu_messages(print: bool) {
+    PRINT_FMU_MESSAGES.store(print, Ordering::Relaxed);
 }
 
 /// A typed value of an FMU variable.
@@ -201,12 +294,16 @@ impl Slave {
             })
     }
 
+    /// The error of a failed call carries the reason the FMU logged (with [`FmuLogger`]).
     fn call<T>(&self, call: &'static str, result: Result<T, Fmi2Error>) -> Result<T, SlaveError> {
         result.map_err(|e| SlaveError::Call {
             instance: self.name.clone(),
             call,
             time: self.time,
-            message: message(e),
+            message: match take_logged(&self.name) {
+                Some(reason) => format!("{}: {reason}", message(e)),
+                None => message(e),
+            },
         })
     }
 
@@ -248,6 +345,9 @@ impl Slave {
             Err(Fmi2Error::Discard) => Err(SlaveError::Terminated {
                 instance: self.name.clone(),
                 time: self.time + step,
+                reason: take_logged(&self.name)
+                    .map(|r| format!(": {r}"))
+                    .unwrap_or_default(),
             }),
             Err(e) => self.call("fmi2DoStep", Err(e)),
         }

@@ -169,8 +169,11 @@ pub struct Sweep {
     pub heat_map: Option<HeatMapSpec>,
 }
 
+/// Reads one metric of a run as a number (NaN where it has none).
+pub type MetricOf = fn(&Metrics) -> f64;
+
 /// The metrics written for every scenario: (CSV column, value).
-pub const METRICS: [(&str, fn(&Metrics) -> f64); 12] = [
+pub const METRICS: [(&str, MetricOf); 12] = [
     ("overshoot_deg", |m| m.overshoot_deg),
     ("t90_s", |m| m.t90_s.unwrap_or(f64::NAN)),
     ("steady_error_deg", |m| m.steady_error_deg),

@@ -1,0 +1,287 @@
+//! Parameter sweeps: the same numbers on any number of threads and in any order (the FMUs are
+//! reset between scenarios), the same metrics as a single run of the same configuration, and
+//! bad sweep files or failing scenarios reported clearly.
+
+use ship_cosim::experiments::{self, CLOSED_LOOP_VARIABLES};
+use ship_cosim::sweep::{self, Row, Sweep};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sweep-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn packed_fmus_exist() {
+    assert!(
+        Path::new(ROOT)
+            .join("target/fmu/RcsController.fmu")
+            .exists(),
+        "run `cargo xtask package` first"
+    );
+}
+
+fn experiment(id: &str, file: &str) -> String {
+    Path::new(ROOT)
+        .join("experiments")
+        .join(id)
+        .join(file)
+        .display()
+        .to_string()
+}
+
+fn write_sweep(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn metrics_bits(row: &Row) -> Vec<u64> {
+    let metrics = row.outcome.as_ref().expect("the scenario ran");
+    sweep::METRICS
+        .iter()
+        .map(|(_, f)| f(metrics).to_bits())
+        .collect()
+}
+
+/// A small grid that mixes every kind of axis: 3 x 2 x 2 = 12 scenarios of 120 s.
+fn small_grid(dir: &Path) -> Sweep {
+    let text = format!(
+        "system: {}\nstop: 120\nset: {{rcs.compensator_on: true, gear.t2: 60}}\naxes:\n\
+         \x20 - {{name: f1, parameter: gear.f1, values: [0.3, 0.6, 1.0]}}\n\
+         \x20 - {{name: course, parameter: rcs.psi_d, unit: deg, values: [20, -30]}}\n\
+         \x20 - name: compensator\n\
+         \x20   levels:\n\
+         \x20     - {{label: C1, set: {{rcs.compensator: 1, gear.t1: 10, gear.f2: 0.4}}}}\n\
+         \x20     - {{label: C2, set: {{rcs.compensator: 2, gear.t1: 30, gear.f2: 0.7}}}}\n\
+         heatmap: {{x: f1, y: compensator, metric: overshoot_deg, reduce: max}}\n",
+        experiment("a1-1", "SystemStructure.ssd")
+    );
+    Sweep::from_path(write_sweep(dir, "grid.yaml", &text)).unwrap()
+}
+
+#[test]
+fn one_or_two_threads_and_fresh_or_reused_fmus_give_the_same_bits() {
+    packed_fmus_exist();
+    let dir = scratch("threads");
+    let grid = small_grid(&dir);
+    assert_eq!(grid.len(), 12);
+    let one = sweep::run(&grid, 1, |_| {}).unwrap();
+    let two = sweep::run(&grid, 2, |_| {}).unwrap();
+    assert_eq!(one.len(), 12);
+    for (a, b) in one.iter().zip(&two) {
+        assert_eq!(a.index, b.index);
+        assert_eq!(a.levels, b.levels);
+        assert_eq!(metrics_bits(a), metrics_bits(b), "scenario {}", a.index);
+    }
+    // The scenarios really differ (a sweep that ignored its axes would pass the test above).
+    let distinct: std::collections::BTreeSet<Vec<u64>> = one.iter().map(metrics_bits).collect();
+    assert_eq!(distinct.len(), 12);
+    // The last scenario alone, on freshly loaded FMUs, as the 12th after 11 resets.
+    let last = grid.len() - 1;
+    let levels = grid.levels_of(last);
+    let mut alone = grid.clone();
+    for (axis, level) in alone.axes.iter_mut().zip(&levels) {
+        axis.levels = vec![axis.levels[*level].clone()];
+    }
+    let fresh = sweep::run(&alone, 1, |_| {}).unwrap();
+    assert_eq!(metrics_bits(&fresh[0]), metrics_bits(&one[last]));
+    // The heat map: f1 x compensator, the max over the two course changes.
+    let spec = grid.heat_map.clone().unwrap();
+    let cells = sweep::heat_map_values(&grid, &spec, &one);
+    assert_eq!((cells.len(), cells[0].len()), (2, 3));
+    let overshoot = |row: &Row| row.outcome.as_ref().unwrap().overshoot_deg;
+    for (compensator, line) in cells.iter().enumerate() {
+        for (f1, &cell) in line.iter().enumerate() {
+            let expected = one
+                .iter()
+                .filter(|r| r.levels[0] == f1 && r.levels[2] == compensator)
+                .map(overshoot)
+                .fold(f64::NEG_INFINITY, f64::max);
+            assert_eq!(cell, expected);
+        }
+    }
+    for name in ["map.png", "map.svg"] {
+        sweep::draw_heat_map(&grid, &spec, &one, &dir.join(name)).unwrap();
+        assert!(std::fs::metadata(dir.join(name)).unwrap().len() > 1000);
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_sweep_scenario_scores_as_the_experiment_it_repeats() {
+    packed_fmus_exist();
+    let dir = scratch("experiment");
+    // B6-2's system and scenario, with one level that sets what its SSD binds anyway.
+    let text = format!(
+        "system: {}\nscenario: {}\nstop: 300\naxes:\n\
+         \x20 - {{name: compensator, levels: [{{label: C1, set: {{rcs.compensator: 1}}}}]}}\n",
+        experiment("b6-2", "SystemStructure.ssd"),
+        experiment("b6-2", "scenario.json"),
+    );
+    let grid = Sweep::from_path(write_sweep(&dir, "b6-2.yaml", &text)).unwrap();
+    let rows = sweep::run(&grid, 1, |_| {}).unwrap();
+    let (series, failure) = experiments::run_system(
+        Path::new(&experiment("b6-2", "SystemStructure.ssd")),
+        Some(Path::new(&experiment("b6-2", "scenario.json"))),
+        0.1,
+        None,
+        &CLOSED_LOOP_VARIABLES,
+        None,
+    )
+    .unwrap();
+    assert!(failure.is_none());
+    let reference = experiments::metrics(&series, 30.0).unwrap();
+    assert_eq!(rows[0].outcome.as_ref().unwrap(), &reference);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bad_sweep_files_name_the_file_and_the_problem() {
+    let dir = scratch("bad");
+    let system = experiment("a1-1", "SystemStructure.ssd");
+    let cases = [
+        ("syntax.yaml", "system: [\n".to_string(), "syntax.yaml"),
+        (
+            "unknown.yaml",
+            format!("system: {system}\nstop: 10\naxes: []\ncolour: red\n"),
+            "unknown field `colour`",
+        ),
+        (
+            "no-axes.yaml",
+            format!("system: {system}\nstop: 10\naxes: []\n"),
+            "at least one axis",
+        ),
+        (
+            "stop.json",
+            format!(
+                "{{\"system\": \"{system}\", \"stop\": -1, \"axes\": [{{\"name\": \"a\", \"parameter\": \"gear.f1\", \"values\": [1]}}]}}"
+            ),
+            "stop must be a positive",
+        ),
+        (
+            "json-syntax.json",
+            "{\"system\": \n\n  \"x\",, }".to_string(),
+            "line 3",
+        ),
+        (
+            "unit.yaml",
+            format!(
+                "system: {system}\nstop: 10\naxes:\n  - {{name: a, parameter: rcs.psi_d, unit: grad, values: [1]}}\n"
+            ),
+            "axis \"a\": unit \"grad\"",
+        ),
+        (
+            "both.yaml",
+            format!(
+                "system: {system}\nstop: 10\naxes:\n  - {{name: a, parameter: gear.f1, values: [1], levels: []}}\n"
+            ),
+            "either `parameter` with `values`, or `levels`",
+        ),
+        (
+            "heatmap.yaml",
+            format!(
+                "system: {system}\nstop: 10\naxes:\n  - {{name: a, parameter: gear.f1, values: [1]}}\n  - {{name: b, parameter: gear.f2, values: [1]}}\nheatmap: {{x: a, y: c}}\n"
+            ),
+            "no axis named \"c\"",
+        ),
+        (
+            "metric.yaml",
+            format!(
+                "system: {system}\nstop: 10\naxes:\n  - {{name: a, parameter: gear.f1, values: [1]}}\n  - {{name: b, parameter: gear.f2, values: [1]}}\nheatmap: {{x: a, y: b, metric: speed}}\n"
+            ),
+            "no metric \"speed\"",
+        ),
+        (
+            "huge.yaml",
+            format!(
+                "system: {system}\nstop: 10\naxes:\n{}",
+                (0..8)
+                    .map(|i| format!(
+                        "  - {{name: a{i}, parameter: gear.f1, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]}}\n"
+                    ))
+                    .collect::<String>()
+            ),
+            "more than 10 million",
+        ),
+        ("extension.txt", String::new(), ".yaml, .yml or .json"),
+    ];
+    for (name, text, expected) in cases {
+        let path = write_sweep(&dir, name, &text);
+        let error = Sweep::from_path(&path).unwrap_err().to_string();
+        assert!(error.contains(name), "{name}: {error}");
+        assert!(error.contains(expected), "{name}: {error}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn names_the_system_does_not_have_are_refused_before_anything_runs() {
+    packed_fmus_exist();
+    let dir = scratch("names");
+    let system = experiment("a1-1", "SystemStructure.ssd");
+    let cases = [
+        ("gear.f9", "[1]", "no variable named \"f9\""),
+        ("rudder.f1", "[1]", "no component named \"rudder\""),
+        ("ship.psi", "[1]", "not a parameter or an input"),
+        (
+            "rcs.compensator",
+            "[1.5]",
+            "does not fit the Integer variable",
+        ),
+    ];
+    for (variable, values, expected) in cases {
+        let text = format!(
+            "system: {system}\nstop: 10\naxes:\n  - {{name: a, parameter: {variable}, values: {values}}}\n"
+        );
+        let grid = Sweep::from_path(write_sweep(&dir, "names.yaml", &text)).unwrap();
+        let error = sweep::run(&grid, 1, |_| panic!("nothing may run")).unwrap_err();
+        let message = error.to_string();
+        assert!(message.contains("names.yaml"), "{message}");
+        assert!(message.contains(expected), "{variable}: {message}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_failing_scenario_is_reported_and_the_others_are_kept() {
+    packed_fmus_exist();
+    ship_cosim::slave::install_logger(false);
+    let dir = scratch("failing");
+    // f1 = -0.5 is below the gear's min of 0: that scenario fails at initialisation.
+    let text = format!(
+        "system: {}\nstop: 30\naxes:\n  - {{name: f1, parameter: gear.f1, values: [0.5, -0.5, 1.0]}}\n",
+        experiment("a1-1", "SystemStructure.ssd")
+    );
+    let spec = write_sweep(&dir, "failing.yaml", &text);
+    let out = dir.join("out");
+    let output = Command::new(env!("CARGO_BIN_EXE_ship-cosim"))
+        .args(["sweep", spec.to_str().unwrap(), "--jobs", "2", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success());
+    assert!(stderr.contains("1 of 3 scenarios failed"), "{stderr}");
+    assert!(stderr.contains("scenario 1"), "{stderr}");
+    assert!(stderr.contains("gear"), "{stderr}");
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 4, "{csv}");
+    assert!(
+        lines[1].starts_with("0,0.5,") && lines[1].ends_with(','),
+        "{csv}"
+    );
+    assert!(
+        lines[2].starts_with("1,-0.5,") && lines[2].contains("below its min"),
+        "{csv}"
+    );
+    assert!(
+        lines[3].starts_with("2,1,") && lines[3].ends_with(','),
+        "{csv}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
