@@ -6,4 +6,4 @@ bash scripts/setup.sh
 cargo xtask package
 cargo xtask ssp
 cargo build --release --quiet --bin ship-cosim
-.venv/bin/python scripts/bench_master.py target/release/ship-cosim
+.venv/bin/python scripts/bench_master.py target/release/ship-cosim "$@"

@@ -939,11 +939,14 @@ impl Manipulator for ScenarioManipulator {
     }
 }
 
-/// Records chosen variables at every communication point, in memory (written as fmpy's CSV).
+/// Records chosen variables at every communication point, in memory (one flat table, no
+/// allocation per point), written as fmpy's CSV.
 pub struct Recorder {
     probes: Vec<Probe>,
     batches: Vec<RealBatch>,
-    pub series: crate::results::TimeSeries,
+    names: Vec<String>,
+    /// Row after row, `names.len()` values each.
+    values: Vec<f64>,
 }
 
 impl Recorder {
@@ -975,19 +978,66 @@ impl Recorder {
         Recorder {
             probes,
             batches,
-            series: crate::results::TimeSeries::new(names),
+            names,
+            values: Vec::new(),
         }
+    }
+
+    /// The number of points recorded.
+    pub fn len(&self) -> usize {
+        self.values.len() / self.names.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.values.is_empty()
+    }
+
+    /// The rows recorded so far.
+    pub fn rows(&self) -> impl Iterator<Item = &[f64]> {
+        self.values.chunks_exact(self.names.len())
+    }
+
+    /// The recording as a time series.
+    pub fn series(&self) -> crate::results::TimeSeries {
+        let mut series = crate::results::TimeSeries::new(self.names.clone());
+        series.rows = self.rows().map(<[f64]>::to_vec).collect();
+        series
+    }
+
+    /// Writes the recording as fmpy's CSV.
+    pub fn write(&self, path: &std::path::Path) -> Result<(), crate::results::ResultsError> {
+        crate::results::write_rows(path, &self.names, self.rows())
     }
 }
 
 impl Observer for Recorder {
     fn observe(&mut self, time: f64, execution: &mut Execution) -> Result<(), ExecutionError> {
-        if self.series.rows.capacity() == self.series.rows.len() {
+        let width = self.names.len();
+        if self.values.capacity() - self.values.len() < width {
             // Room for the whole run at once, instead of doubling (and copying) as it grows.
             let remaining = execution.remaining_steps().unwrap_or(0).saturating_add(1);
-            self.series.rows.reserve(remaining.min(1 << 24) as usize);
+            let points = remaining.clamp(1, 1 << 22) as usize;
+            self.values.reserve(points * width);
         }
-        let mut row = vec![f64::NAN; self.probes.len() + 1];
+        let start = self.values.len();
+        self.values.resize(start + width, f64::NAN);
+        let read = self.read_into(start, time, execution);
+        if read.is_err() {
+            // A point that could not be read completely is not recorded.
+            self.values.truncate(start);
+        }
+        read
+    }
+}
+
+impl Recorder {
+    fn read_into(
+        &mut self,
+        start: usize,
+        time: f64,
+        execution: &mut Execution,
+    ) -> Result<(), ExecutionError> {
+        let row = &mut self.values[start..];
         row[0] = time;
         for batch in &mut self.batches {
             execution.get_reals(batch.slave, &batch.vrs, &mut batch.values)?;
@@ -1000,7 +1050,6 @@ impl Observer for Recorder {
                 row[column + 1] = execution.get(probe)?.as_f64();
             }
         }
-        self.series.rows.push(row);
         Ok(())
     }
 }

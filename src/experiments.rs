@@ -115,7 +115,7 @@ pub fn run_system(
         &mut [&mut recorder],
         |_| {},
     );
-    Ok((recorder.series, outcome.failure))
+    Ok((recorder.series(), outcome.failure))
 }
 
 /// The closed-loop metrics of a recorded run (the definitions of [`rcs::Metrics`]).

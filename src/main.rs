@@ -322,11 +322,10 @@ fn run_system(args: &RunArgs) -> Result<()> {
     }
     create_parent(&args.output)?;
     recorder
-        .series
         .write(&args.output)
         .with_context(|| format!("writing {}", args.output.display()))?;
     if let Some(plot) = &args.plot {
-        plot_series(&recorder.series, plot)?;
+        plot_series(&recorder.series(), plot)?;
     }
     match outcome.failure {
         None => {

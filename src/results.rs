@@ -119,30 +119,42 @@ impl TimeSeries {
 
     /// Writes the series as fmpy does: quoted names, shortest round-trip numbers.
     pub fn write(&self, path: impl AsRef<Path>) -> Result<(), ResultsError> {
-        let path = path.as_ref();
-        let io = |source| ResultsError::Io {
-            path: path.display().to_string(),
-            source,
-        };
-        let file = std::fs::File::create(path).map_err(io)?;
-        let mut out = std::io::BufWriter::new(file);
-        let header: Vec<String> = self.names.iter().map(|n| format!("\"{n}\"")).collect();
-        writeln!(out, "{}", header.join(",")).map_err(io)?;
-        // Shortest round-trip digits (ryu), written straight into the buffer: at 10^5 rows and
-        // more, formatting is a noticeable share of a run.
-        let mut digits = ryu::Buffer::new();
-        for row in &self.rows {
-            for (column, value) in row.iter().enumerate() {
-                if column > 0 {
-                    out.write_all(b",").map_err(io)?;
-                }
-                out.write_all(digits.format(*value).as_bytes())
-                    .map_err(io)?;
-            }
-            out.write_all(b"\n").map_err(io)?;
-        }
-        out.flush().map_err(io)
+        write_rows(
+            path.as_ref(),
+            &self.names,
+            self.rows.iter().map(Vec::as_slice),
+        )
     }
+}
+
+/// Writes rows of numbers under `names` as fmpy does (see [`TimeSeries::write`]).
+pub fn write_rows<'a>(
+    path: &Path,
+    names: &[String],
+    rows: impl Iterator<Item = &'a [f64]>,
+) -> Result<(), ResultsError> {
+    let io = |source| ResultsError::Io {
+        path: path.display().to_string(),
+        source,
+    };
+    let file = std::fs::File::create(path).map_err(io)?;
+    let mut out = std::io::BufWriter::new(file);
+    let header: Vec<String> = names.iter().map(|n| format!("\"{n}\"")).collect();
+    writeln!(out, "{}", header.join(",")).map_err(io)?;
+    // Shortest round-trip digits (ryu), written straight into the buffer: at 10^5 rows and
+    // more, formatting is a noticeable share of a run.
+    let mut digits = ryu::Buffer::new();
+    for row in rows {
+        for (column, value) in row.iter().enumerate() {
+            if column > 0 {
+                out.write_all(b",").map_err(io)?;
+            }
+            out.write_all(digits.format(*value).as_bytes())
+                .map_err(io)?;
+        }
+        out.write_all(b"\n").map_err(io)?;
+    }
+    out.flush().map_err(io)
 }
 
 #[cfg(test)]
