@@ -104,15 +104,23 @@ def measure(binary, experiment, scenario, stop, repeats):
     }
 
 
-def timing_breakdown(binary, experiment, scenario, stop):
-    """Our master's --timing table for one run."""
+def timing_breakdown(binary, experiment, scenario, stop, repeats):
+    """Our master's --timing table: of `repeats` runs, the one with the median master share."""
     ssp = str(ROOT / "target/ssp" / f"{experiment}.ssp")
     command = [binary, "run", ssp, "--algorithm", "jacobi", "--stop", str(stop), "--output", os.devnull,
                "--variables", "ship.psi", "--timing"]
     if scenario != "-":
         command += ["--scenario", scenario]
-    output = subprocess.run(command, cwd=ROOT, check=True, capture_output=True, text=True).stdout
-    return "\n".join(line for line in output.splitlines() if not line.startswith("ran "))
+    tables = []
+    for _ in range(repeats):
+        output = subprocess.run(command, cwd=ROOT, check=True, capture_output=True, text=True).stdout
+        table = "\n".join(line for line in output.splitlines() if not line.startswith("ran "))
+        share = float(re.search(r"\| master \(outside the FMU calls\) \| [\d.]+ \| ([\d.]+) %", table).group(1))
+        tables.append((share, table))
+    tables.sort(key=lambda t: t[0])
+    share, table = tables[len(tables) // 2]
+    shares = ", ".join(f"{s:.1f} %" for s, _ in tables)
+    return f"{table}\nMaster shares of the {repeats} runs: {shares}; the median run is shown.\n"
 
 
 def sweep(binary, jobs):
@@ -153,8 +161,8 @@ def main():
         for master in results["course keeping, 10 h"]
     }
     print("timing the FMUs and the master's own time", file=sys.stderr)
-    breakdown_10h = timing_breakdown(binary, "a1-1", "-", 36000.0)
-    breakdown_b62 = timing_breakdown(binary, "b6-2", b62, 300.0)
+    breakdown_10h = timing_breakdown(binary, "a1-1", "-", 36000.0, 1 if quick else 3)
+    breakdown_b62 = timing_breakdown(binary, "b6-2", b62, 300.0, 3 if quick else 9)
     print("sweeping on 1 and on all cores", file=sys.stderr)
     cores = os.cpu_count() or 1
     sweep_runs = 1 if quick else 3

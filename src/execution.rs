@@ -114,19 +114,27 @@ impl Timings {
         }
     }
 
-    /// Measures what [`timed`] costs for a call that does nothing.
+    /// Measures what [`timed`] costs for a call that does nothing: the quickest of several
+    /// batches, since a batch that an interruption slowed would make the subtraction too large.
     fn calibrated(slaves: usize) -> Self {
-        const CALLS: u32 = 20_000;
-        let mut probe = Some(Timings::new(1));
-        let started = Instant::now();
-        for _ in 0..CALLS {
-            timed(&mut probe, 0, || std::hint::black_box(()));
+        const CALLS: u32 = 4_000;
+        let mut best: Option<(Duration, Duration)> = None;
+        for _ in 0..8 {
+            let mut probe = Some(Timings::new(1));
+            let started = Instant::now();
+            for _ in 0..CALLS {
+                timed(&mut probe, 0, || std::hint::black_box(()));
+            }
+            let elapsed = started.elapsed();
+            let inside = probe.expect("set above").in_fmu[0];
+            if best.is_none_or(|(i, o)| elapsed < i + o) {
+                best = Some((inside, elapsed.saturating_sub(inside)));
+            }
         }
-        let elapsed = started.elapsed();
-        let inside = probe.expect("set above").in_fmu[0];
+        let (inside, outside) = best.expect("eight batches");
         Timings {
             clock_inside: inside / CALLS,
-            clock_outside: elapsed.saturating_sub(inside) / CALLS,
+            clock_outside: outside / CALLS,
             ..Timings::new(slaves)
         }
     }
@@ -208,6 +216,9 @@ pub struct Execution {
     held: Vec<HeldVariable>,
     /// Per link: whether the manipulator holds its target (the connection then writes nothing).
     link_held: Vec<bool>,
+    /// Variables no connection writes that an event changed: their values before the first
+    /// event, for a bias to add to and a reset to restore.
+    unconnected_bases: Vec<(usize, VariableRef, Value)>,
     algorithm: Algorithm,
     start: f64,
     step: f64,
@@ -421,6 +432,7 @@ impl Execution {
                 inbound: inbound_of(slaves.len(), &links),
                 outbound: outbound_of(slaves.len(), &links),
                 link_held: vec![false; links.len()],
+                unconnected_bases: Vec::new(),
                 last_transfer: vec![f64::NAN; links.len()],
                 names,
                 slaves,
@@ -582,17 +594,52 @@ impl Execution {
         self.timings.as_ref()
     }
 
-    /// Holds `variable` at `value` (override) or its source plus `bias` from now on; `None`
+    /// Holds `variable` at `value` (override) or at its value plus `bias` from now on; `None`
     /// releases it.
-    fn hold(&mut self, slave: usize, variable: &VariableRef, held: Option<Held>) {
-        let same = |h: &HeldVariable| {
-            h.slave == slave && h.variable.value_reference == variable.value_reference
-        };
+    ///
+    /// A connection target is held by re-applying the value after every transfer, the bias
+    /// added to the value the connection brings. A variable nothing else writes is set once:
+    /// its value before the first event is kept, a bias adds to that (it does not grow step by
+    /// step), and a release sets it back, as libcosim does.
+    fn hold(
+        &mut self,
+        slave: usize,
+        variable: &VariableRef,
+        held: Option<Held>,
+    ) -> Result<(), ExecutionError> {
+        let vr = variable.value_reference;
+        let link = self
+            .links
+            .iter()
+            .position(|l| l.to.0 == slave && l.to.1.value_reference == vr);
+        if link.is_none() {
+            let position = self
+                .unconnected_bases
+                .iter()
+                .position(|(s, v, _)| *s == slave && v.value_reference == vr);
+            let base = match position {
+                Some(p) => self.unconnected_bases[p].2.clone(),
+                None => {
+                    let base = self.get_variable(slave, variable)?;
+                    self.unconnected_bases
+                        .push((slave, variable.clone(), base.clone()));
+                    base
+                }
+            };
+            let value = match held {
+                Some(Held::Override(value)) => value,
+                Some(Held::Bias(bias)) => Value::Real(base.as_f64() + bias),
+                None => {
+                    self.unconnected_bases
+                        .retain(|(s, v, _)| !(*s == slave && v.value_reference == vr));
+                    base
+                }
+            };
+            return self.set(slave, variable, &value);
+        }
+        let same = |h: &HeldVariable| h.slave == slave && h.variable.value_reference == vr;
         match held {
             Some(held) => {
-                let link = self.links.iter().position(|l| {
-                    l.to.0 == slave && l.to.1.value_reference == variable.value_reference
-                });
                 let entry = HeldVariable {
                     slave,
                     variable: variable.clone(),
@@ -611,6 +658,17 @@ impl Execution {
                 h.slave == link.to.0 && h.variable.value_reference == link.to.1.value_reference
             });
         }
+        // Applied now too, so that the value holds from the event on.
+        self.apply_held()
+    }
+
+    fn get_variable(
+        &mut self,
+        slave: usize,
+        variable: &VariableRef,
+    ) -> Result<Value, ExecutionError> {
+        let instance = &mut self.slaves[slave];
+        Ok(timed(&mut self.timings, slave, || instance.get(variable))?)
     }
 
     /// Resets every FMU (`fmi2Reset`) and the master's own state, so that the same loaded
@@ -622,6 +680,7 @@ impl Execution {
         self.steps_done = 0;
         self.planned_steps = None;
         self.held.clear();
+        self.unconnected_bases.clear();
         self.link_held.fill(false);
         self.last_transfer.fill(f64::NAN);
         if self.timings.is_some() {
@@ -924,15 +983,12 @@ impl Manipulator for ScenarioManipulator {
                 variable.name,
                 action.name()
             );
-            match action {
-                Action::Override(value) => {
-                    let value = value_of(&value);
-                    execution.set(slave, &variable, &value)?;
-                    execution.hold(slave, &variable, Some(Held::Override(value)));
-                }
-                Action::Bias(bias) => execution.hold(slave, &variable, Some(Held::Bias(bias))),
-                Action::Reset => execution.hold(slave, &variable, None),
-            }
+            let held = match action {
+                Action::Override(value) => Some(Held::Override(value_of(&value))),
+                Action::Bias(bias) => Some(Held::Bias(bias)),
+                Action::Reset => None,
+            };
+            execution.hold(slave, &variable, held)?;
             self.fired.push((time, description));
         }
         Ok(())
