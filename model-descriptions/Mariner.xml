@@ -96,19 +96,19 @@
       <Real declaredType="Angle"/>
     </ScalarVariable>
     <!-- 10 --><ScalarVariable name="U0" valueReference="10" causality="parameter" variability="fixed" description="Design (service) speed about which u is the perturbation (MSS: 7.7175 m/s = 15 kn); must be &gt; 0">
-      <Real declaredType="Velocity" displayUnit="kn" start="7.7175" min="0"/>
+      <Real declaredType="Velocity" displayUnit="kn" start="7.7175" min="0.1"/>
     </ScalarVariable>
     <!-- 11 --><ScalarVariable name="L" valueReference="11" causality="parameter" variability="fixed" description="Length between perpendiculars; must be &gt; 0">
-      <Real declaredType="Length" start="160.93" min="0"/>
+      <Real declaredType="Length" start="160.93" min="1"/>
     </ScalarVariable>
     <!-- 12 --><ScalarVariable name="rudder_limit" valueReference="12" causality="parameter" variability="fixed" description="Saturation of the rudder command in the internal servo (MSS: 40 deg); used only when internal_rudder = true; must be &gt; 0 and at most 90 deg">
-      <Real declaredType="Angle" start="0.6981317007977318" min="0"/>
+      <Real declaredType="Angle" start="0.6981317007977318" min="0.001" max="1.5707963267948966"/>
     </ScalarVariable>
     <!-- 13 --><ScalarVariable name="rudder_rate_limit" valueReference="13" causality="parameter" variability="fixed" description="Rudder rate limit of the internal servo (MSS: 5 deg/s); used only when internal_rudder = true; must be &gt; 0">
-      <Real declaredType="AngularVelocity" start="0.08726646259971647" min="0"/>
+      <Real declaredType="AngularVelocity" start="0.08726646259971647" min="0.0001"/>
     </ScalarVariable>
-    <!-- 14 --><ScalarVariable name="integrator_step" valueReference="14" causality="parameter" variability="fixed" description="Largest internal RK4 step; each communication step is split into equal substeps no longer than this; must be &gt; 0">
-      <Real declaredType="Time" start="0.05" min="0"/>
+    <!-- 14 --><ScalarVariable name="integrator_step" valueReference="14" causality="parameter" variability="fixed" description="Largest internal RK4 step; each communication step is split into equal substeps no longer than this; at least 0.1 ms, so that a step cannot take for ever">
+      <Real declaredType="Time" start="0.05" min="0.0001"/>
     </ScalarVariable>
     <!-- 15 --><ScalarVariable name="psi_start" valueReference="20" causality="parameter" variability="fixed" description="Heading at the start time, clockwise from north">
       <Real declaredType="Angle" start="0"/>

@@ -108,7 +108,7 @@
       <Real unit="1/rad" displayUnit="1/deg" start="343.77467707849394" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="c_max" valueReference="22" causality="parameter" variability="tunable" description="Bound of |c| (anti-windup)">
-      <Real declaredType="Angle" start="0.17453292519943295" min="0.0"/>
+      <Real declaredType="Angle" start="0.17453292519943295" min="1e-6"/>
     </ScalarVariable>
     <ScalarVariable name="leak_time" valueReference="23" causality="parameter" variability="tunable" description="Time constant of the leak of c; 0 = no leak">
       <Real declaredType="Time" start="20.0" min="0.0"/>
@@ -120,19 +120,19 @@
       <Real declaredType="AngularVelocity" start="0.03490658503988659" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="Ts" valueReference="30" causality="parameter" variability="fixed" description="Sample time of the controller (the ANFIS identifier is trained at 0.1 s)">
-      <Real declaredType="Time" start="0.1" min="0.0"/>
+      <Real declaredType="Time" start="0.1" min="0.001"/>
     </ScalarVariable>
     <ScalarVariable name="scheme" valueReference="1" causality="parameter" variability="fixed" description="Residual scheme: 1 = reference model (paper Fig. 10), 2 = Noriega-Wang (Fig. 9)">
       <Integer start="1" min="1" max="2"/>
     </ScalarVariable>
     <ScalarVariable name="error_scale" valueReference="31" causality="parameter" variability="fixed" description="Heading error at which the fuzzy input saturates (scaling factor)">
-      <Real declaredType="Angle" start="0.09599310885968812" min="0.0"/>
+      <Real declaredType="Angle" start="0.09599310885968812" min="1e-6"/>
     </ScalarVariable>
     <ScalarVariable name="yaw_rate_scale" valueReference="32" causality="parameter" variability="fixed" description="Yaw rate at which the fuzzy input saturates (scaling factor)">
-      <Real declaredType="AngularVelocity" start="0.009599310885968814" min="0.0"/>
+      <Real declaredType="AngularVelocity" start="0.009599310885968814" min="1e-6"/>
     </ScalarVariable>
     <ScalarVariable name="output_scale" valueReference="33" causality="parameter" variability="fixed" description="Rudder command of the outermost output singleton (scaling factor)">
-      <Real declaredType="Angle" start="0.6108652381980153" min="0.0"/>
+      <Real declaredType="Angle" start="0.6108652381980153" min="1e-6"/>
     </ScalarVariable>
     <ScalarVariable name="integral_gain" valueReference="34" causality="parameter" variability="fixed" description="Gain of the gated integral that removes the steady error of the hull's bias">
       <Real declaredType="Frequency" start="0.1" min="0.0"/>
@@ -141,10 +141,10 @@
       <Real declaredType="Angle" start="0.08726646259971647" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="integral_band" valueReference="36" causality="parameter" variability="fixed" description="The integral runs only while |heading error| is below this">
-      <Real declaredType="Angle" start="0.05235987755982989" min="0.0"/>
+      <Real declaredType="Angle" start="0.05235987755982989" min="1e-6"/>
     </ScalarVariable>
     <ScalarVariable name="hard_over" valueReference="37" causality="parameter" variability="fixed" description="Rudder limit of the commands">
-      <Real declaredType="Angle" start="0.6108652381980153" min="0.0"/>
+      <Real declaredType="Angle" start="0.6108652381980153" min="1e-6"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -71,22 +71,22 @@
       <Integer/>
     </ScalarVariable>
     <!-- 6 --><ScalarVariable name="DB" valueReference="10" causality="parameter" variability="fixed" description="Relay dead band (Table 1: 1 deg)">
-      <Real declaredType="Angle" start="0.017453292519943295" min="0"/>
+      <Real declaredType="Angle" start="0.017453292519943295" min="1e-6"/>
     </ScalarVariable>
     <!-- 7 --><ScalarVariable name="H" valueReference="11" causality="parameter" variability="fixed" description="Relay hysteresis (Table 1: 0.8 deg)">
-      <Real declaredType="Angle" start="0.013962634015954637" min="0"/>
+      <Real declaredType="Angle" start="0.013962634015954637" min="1e-6"/>
     </ScalarVariable>
     <!-- 8 --><ScalarVariable name="K1" valueReference="12" causality="parameter" variability="fixed" description="Telemotor speed K1 = K when the relay is on (Table 1: 4 deg/s)">
-      <Real declaredType="AngularVelocity" start="0.06981317007977318" min="0"/>
+      <Real declaredType="AngularVelocity" start="0.06981317007977318" min="1e-6"/>
     </ScalarVariable>
     <!-- 9 --><ScalarVariable name="PB" valueReference="13" causality="parameter" variability="fixed" description="Proportional band of the rudder servo (Table 1: 7 deg); K2 = N / PB">
-      <Real declaredType="Angle" start="0.12217304763960307" min="0"/>
+      <Real declaredType="Angle" start="0.12217304763960307" min="1e-6"/>
     </ScalarVariable>
     <!-- 10 --><ScalarVariable name="N" valueReference="14" causality="parameter" variability="fixed" description="Maximum rudder rate of the healthy gear (Table 1: 5 deg/s)">
-      <Real declaredType="AngularVelocity" start="0.08726646259971647" min="0"/>
+      <Real declaredType="AngularVelocity" start="0.08726646259971647" min="1e-6"/>
     </ScalarVariable>
     <!-- 11 --><ScalarVariable name="hard_over" valueReference="15" causality="parameter" variability="fixed" description="Mechanical rudder limit (not in the paper; 35 deg is the usual figure)">
-      <Real declaredType="Angle" start="0.6108652381980153" min="0"/>
+      <Real declaredType="Angle" start="0.6108652381980153" min="1e-6"/>
     </ScalarVariable>
     <!-- 12 --><ScalarVariable name="relay_convention" valueReference="1" causality="parameter" variability="fixed" description="Relay thresholds: 1 = hysteresis centred on the dead-band edge, a_on = (DB+H)/2, a_off = (DB-H)/2; 2 = a_on = DB, a_off = DB-H">
       <Integer start="1" min="1" max="2"/>

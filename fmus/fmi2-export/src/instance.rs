@@ -502,6 +502,12 @@ impl<M: Fmu> Instance<M> {
             if !(step.is_finite() && step > 0.0) {
                 return Err(format!("communicationStepSize must be finite and > 0, got {step}"));
             }
+            if step > M::LARGEST_STEP {
+                return Err(format!(
+                    "communicationStepSize {step} s is longer than the {} s this FMU takes in one step",
+                    M::LARGEST_STEP
+                ));
+            }
             let tolerance = TIME_TOLERANCE * this.time.abs().max(1.0);
             if (current_point - this.time).abs() > tolerance {
                 return Err(format!(

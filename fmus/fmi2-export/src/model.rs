@@ -85,6 +85,11 @@ pub trait Fmu: Clone + Serialize + DeserializeOwned + 'static {
     /// The interface, generated from the model description by the build script.
     fn info() -> &'static ModelInfo;
 
+    /// The longest communication step one fmi2DoStep accepts, s. The models integrate with
+    /// fixed internal steps or sample at a fixed rate, so an absurd step (1e300 s) would run
+    /// for ever; such a call is refused with an error instead. 10^5 s is more than a day.
+    const LARGEST_STEP: f64 = 1.0e5;
+
     /// Creates the model with the start values of the model description.
     fn instantiate(context: &InstantiationContext) -> Result<Self, ModelError>;
 

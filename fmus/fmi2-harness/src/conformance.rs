@@ -711,3 +711,27 @@ macro_rules! conformance_tests {
         }
     };
 }
+
+/// Emits the test of generated call sequences for an FMU: `FMI_FUZZ_CASES` sequences (else
+/// `$cases`) of up to 40 calls, checked by [`crate::fuzz`]'s oracle against the model
+/// description `$xml`, seeded with `$seed` (`FMI_FUZZ_SEED` overrides it).
+#[macro_export]
+macro_rules! fuzz_tests {
+    ($subject:expr, $xml:expr, $cases:expr, $seed:expr) => {
+        #[test]
+        fn generated_call_sequences_get_the_statuses_the_standard_prescribes() {
+            let interface = $crate::fuzz::Interface::read($xml);
+            let cases = $crate::fuzz::cases_from_env($cases);
+            let seed = std::env::var("FMI_FUZZ_SEED")
+                .ok()
+                .and_then(|s| s.parse().ok())
+                .unwrap_or($seed);
+            let counts = $crate::fuzz::campaign(&$subject, &interface, cases, 40, seed);
+            eprintln!("{}: {counts:?}", $xml);
+            assert_eq!(counts.sequences, u64::from(cases));
+            // The campaign reaches the interesting states, not only the errors.
+            assert!(counts.steps_taken > counts.sequences, "{counts:?}");
+            assert!(counts.ok > counts.errors / 4, "{counts:?}");
+        }
+    };
+}

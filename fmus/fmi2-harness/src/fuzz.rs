@@ -19,7 +19,9 @@
 
 use crate::conformance::Subject;
 use crate::{DISCARD, ERROR, FATAL, Instance, OK, fmi2 as c};
-use model_description::{Causality, Initial, ModelDescription, ValueKind, Variability, VariableValue};
+use model_description::{
+    Causality, Initial, ModelDescription, ValueKind, Variability, VariableValue,
+};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
 use std::ffi::CString;
@@ -34,7 +36,6 @@ const TIME_TOLERANCE: f64 = 1e-9;
 /// A variable as the oracle sees it.
 #[derive(Debug, Clone)]
 struct Variable {
-    name: String,
     vr: u32,
     kind: ValueKind,
     causality: Causality,
@@ -52,13 +53,21 @@ pub struct Interface {
 }
 
 impl Interface {
+    /// The interface of the model description in the file `xml`.
+    pub fn read(xml: &str) -> Interface {
+        let description = model_description::read(xml)
+            .unwrap_or_else(|e| panic!("cannot read the model description {xml}: {e}"));
+        Interface::of(&description)
+    }
+
     pub fn of(description: &ModelDescription) -> Interface {
         let declared = |name: &Option<String>| {
             name.as_ref().and_then(|n| {
                 description
                     .type_definitions
-                    .as_ref()
-                    .and_then(|t| t.simple_types.iter().find(|s| &s.name == n))
+                    .simple_types
+                    .iter()
+                    .find(|s| &s.name == n)
             })
         };
         let variables = description
@@ -78,7 +87,6 @@ impl Interface {
                     _ => (None, None),
                 };
                 Variable {
-                    name: v.name.clone(),
                     vr: v.value_reference,
                     kind: v.kind(),
                     causality: v.causality,
@@ -132,7 +140,14 @@ enum State {
 
 use State::*;
 
-const LIVE: &[State] = &[Instantiated, Init, StepComplete, StepFailed, Terminated, Error];
+const LIVE: &[State] = &[
+    Instantiated,
+    Init,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+];
 const AFTER_INSTANTIATED: &[State] = &[Init, StepComplete, StepFailed, Terminated, Error];
 const SETTABLE: &[State] = &[Instantiated, Init, StepComplete];
 const STATUS: &[State] = &[StepComplete, StepFailed, Terminated];
@@ -190,28 +205,72 @@ pub enum Bytes {
 pub enum Call {
     /// A correct instantiation when the instance is gone (else one with `bad` arguments,
     /// which must give NULL).
-    Instantiate { bad: u8 },
+    Instantiate {
+        bad: u8,
+    },
     Free,
+    /// Reset if needed, then set up and initialise: a running instance.
     Ready,
-    SetupExperiment { start: f64, stop: Option<f64>, tolerance: Option<f64> },
+    /// `n` good steps of the subject's step size.
+    Steps(u8),
+    SetupExperiment {
+        start: f64,
+        stop: Option<f64>,
+        tolerance: Option<f64>,
+    },
     EnterInit,
     ExitInit,
     Terminate,
     Reset,
-    DoStep { point: Point, step: f64 },
-    Get { kind: ValueKind, refs: Refs, null_values: bool },
-    SetReal { refs: Refs, values: Vec<f64> },
-    SetInteger { refs: Refs, values: Vec<i32> },
-    SetBoolean { refs: Refs, values: Vec<i32> },
-    SetString { refs: Refs, null_string: bool },
-    SetDebugLogging { on: bool, categories: Vec<Option<usize>>, null_array: bool },
-    GetState { into: Option<StateRef> },
+    DoStep {
+        point: Point,
+        step: f64,
+    },
+    Get {
+        kind: ValueKind,
+        refs: Refs,
+        null_values: bool,
+    },
+    SetReal {
+        refs: Refs,
+        values: Vec<f64>,
+    },
+    SetInteger {
+        refs: Refs,
+        values: Vec<i32>,
+    },
+    SetBoolean {
+        refs: Refs,
+        values: Vec<i32>,
+    },
+    SetString {
+        refs: Refs,
+        null_string: bool,
+    },
+    SetDebugLogging {
+        on: bool,
+        categories: Vec<Option<usize>>,
+        null_array: bool,
+    },
+    GetState {
+        into: Option<StateRef>,
+    },
     SetState(StateRef),
     FreeState(StateRef),
-    SerializedSize { state: StateRef, null_size: bool },
-    Serialize { state: StateRef, size_delta: i8 },
+    SerializedSize {
+        state: StateRef,
+        null_size: bool,
+    },
+    Serialize {
+        state: StateRef,
+        size_delta: i8,
+    },
     Deserialize(Bytes),
-    Status { function: u8, kind: i32, null_value: bool },
+    Status {
+        function: u8,
+        kind: i32,
+        null_value: bool,
+    },
     CancelStep,
     Unsupported(u8),
     ModelExchange(u8),
@@ -282,7 +341,7 @@ fn call() -> impl Strategy<Value = Call> {
     let lifecycle = prop_oneof![
         1 => (0..5u8).prop_map(|bad| Call::Instantiate { bad }),
         1 => Just(Call::Free),
-        4 => Just(Call::Ready),
+        8 => Just(Call::Ready),
         2 => (number(), prop::option::of(number()), prop::option::of(number()))
             .prop_map(|(start, stop, tolerance)| Call::SetupExperiment { start, stop, tolerance }),
         2 => Just(Call::EnterInit),
@@ -291,6 +350,7 @@ fn call() -> impl Strategy<Value = Call> {
         1 => Just(Call::Reset),
     ];
     let stepping = prop_oneof![
+        4 => (1..20u8).prop_map(Call::Steps),
         8 => step_size().prop_map(|step| Call::DoStep { point: Point::Current, step }),
         1 => (prop_oneof![Just(1.0), Just(-1.0), Just(1e10), Just(-0.5)], step_size())
             .prop_map(|(d, step)| Call::DoStep { point: Point::Off(d), step }),
@@ -423,10 +483,10 @@ impl std::ops::AddAssign for Counts {
 }
 
 /// The state of one sequence's run.
-struct Run<'s, 'l> {
-    subject: &'s Subject<'l>,
-    interface: &'s Interface,
-    instance: Option<Instance<'l>>,
+struct Run<'a> {
+    subject: &'a Subject<'a>,
+    interface: &'a Interface,
+    instance: Option<Instance<'a>>,
     /// The handle of the last freed instance, to call it again.
     stale: Option<c::fmi2Component>,
     model: Model,
@@ -440,8 +500,8 @@ fn fail(message: String) -> TestCaseError {
     TestCaseError::fail(message)
 }
 
-impl<'s, 'l> Run<'s, 'l> {
-    fn new(subject: &'s Subject<'l>, interface: &'s Interface) -> Self {
+impl<'a> Run<'a> {
+    fn new(subject: &'a Subject<'a>, interface: &'a Interface) -> Self {
         Run {
             subject,
             interface,
@@ -501,10 +561,7 @@ impl<'s, 'l> Run<'s, 'l> {
                 (vec![self.interface.unused(kind)], false, None)
             }
             Refs::WithUnknown(i) => (
-                vec![
-                    of_kind[i % of_kind.len()].vr,
-                    self.interface.unused(kind),
-                ],
+                vec![of_kind[i % of_kind.len()].vr, self.interface.unused(kind)],
                 false,
                 None,
             ),
@@ -544,9 +601,7 @@ impl<'s, 'l> Run<'s, 'l> {
                 variable.causality == Causality::Input
                     || matches!(initial, Some(Initial::Exact | Initial::Approx))
             }
-            Init => {
-                variable.causality == Causality::Input || initial == Some(Initial::Exact)
-            }
+            Init => variable.causality == Causality::Input || initial == Some(Initial::Exact),
             StepComplete => {
                 variable.causality == Causality::Input
                     || (variable.causality == Causality::Parameter
@@ -579,9 +634,25 @@ impl<'s, 'l> Run<'s, 'l> {
                 // this one alone.
                 let library = instance.library;
                 let refused = match bad % 3 {
-                    0 => library.instantiate(Some("x"), Some("{not-the-guid}"), self.subject.resource_uri.as_deref(), false),
-                    1 => library.instantiate(None, Some(self.subject.guid), self.subject.resource_uri.as_deref(), false),
-                    _ => library.instantiate_typed(Some("x"), c::fmi2Type_fmi2ModelExchange, Some(self.subject.guid), self.subject.resource_uri.as_deref(), false),
+                    0 => library.instantiate(
+                        Some("x"),
+                        Some("{not-the-guid}"),
+                        self.subject.resource_uri.as_deref(),
+                        false,
+                    ),
+                    1 => library.instantiate(
+                        None,
+                        Some(self.subject.guid),
+                        self.subject.resource_uri.as_deref(),
+                        false,
+                    ),
+                    _ => library.instantiate_typed(
+                        Some("x"),
+                        c::fmi2Type_fmi2ModelExchange,
+                        Some(self.subject.guid),
+                        self.subject.resource_uri.as_deref(),
+                        false,
+                    ),
                 };
                 if refused.is_ok() {
                     return Err(fail("a bad fmi2Instantiate returned an instance".into()));
@@ -601,8 +672,19 @@ impl<'s, 'l> Run<'s, 'l> {
                 return Ok(());
             }
             Call::Ready => {
+                // Back to a running instance from wherever the sequence has got to.
+                if !matches!(self.model.state, Instantiated | Init | StepComplete) {
+                    self.call(&Call::Reset)?;
+                }
                 for (call, states) in [
-                    (Call::SetupExperiment { start: 0.0, stop: None, tolerance: None }, Instantiated),
+                    (
+                        Call::SetupExperiment {
+                            start: 0.0,
+                            stop: None,
+                            tolerance: None,
+                        },
+                        Instantiated,
+                    ),
                     (Call::EnterInit, Instantiated),
                     (Call::ExitInit, Init),
                 ] {
@@ -612,7 +694,20 @@ impl<'s, 'l> Run<'s, 'l> {
                 }
                 return Ok(());
             }
-            Call::SetupExperiment { start, stop, tolerance } => {
+            Call::Steps(n) => {
+                for _ in 0..*n {
+                    self.call(&Call::DoStep {
+                        point: Point::Current,
+                        step: self.subject.step,
+                    })?;
+                }
+                return Ok(());
+            }
+            Call::SetupExperiment {
+                start,
+                stop,
+                tolerance,
+            } => {
                 let valid = start.is_finite()
                     && stop.is_none_or(|s| s.is_finite() && s >= *start)
                     && tolerance.is_none_or(|t| t.is_finite() && t > 0.0);
@@ -687,10 +782,18 @@ impl<'s, 'l> Run<'s, 'l> {
                 };
                 (status, expect)
             }
-            Call::Get { kind, refs, null_values } => {
+            Call::Get {
+                kind,
+                refs,
+                null_values,
+            } => {
                 let (vrs, null_vr, variables) = self.resolve(*kind, refs);
                 let n = vrs.len();
-                let vr_ptr = if null_vr { std::ptr::null() } else { vrs.as_ptr() };
+                let vr_ptr = if null_vr {
+                    std::ptr::null()
+                } else {
+                    vrs.as_ptr()
+                };
                 let null_values = *null_values && n > 0;
                 let mut reals = vec![0.0; n.max(1)];
                 let mut ints = vec![0i32; n.max(1)];
@@ -699,18 +802,57 @@ impl<'s, 'l> Run<'s, 'l> {
                 // FMU must refuse); vr holds n references or is NULL.
                 let status = unsafe {
                     match kind {
-                        ValueKind::Real => b.fmi2GetReal(component, vr_ptr, n, if null_values { std::ptr::null_mut() } else { reals.as_mut_ptr() }),
-                        ValueKind::Integer => b.fmi2GetInteger(component, vr_ptr, n, if null_values { std::ptr::null_mut() } else { ints.as_mut_ptr() }),
-                        ValueKind::Boolean => b.fmi2GetBoolean(component, vr_ptr, n, if null_values { std::ptr::null_mut() } else { ints.as_mut_ptr() }),
-                        ValueKind::String => b.fmi2GetString(component, vr_ptr, n, if null_values { std::ptr::null_mut() } else { strings.as_mut_ptr() }),
+                        ValueKind::Real => b.fmi2GetReal(
+                            component,
+                            vr_ptr,
+                            n,
+                            if null_values {
+                                std::ptr::null_mut()
+                            } else {
+                                reals.as_mut_ptr()
+                            },
+                        ),
+                        ValueKind::Integer => b.fmi2GetInteger(
+                            component,
+                            vr_ptr,
+                            n,
+                            if null_values {
+                                std::ptr::null_mut()
+                            } else {
+                                ints.as_mut_ptr()
+                            },
+                        ),
+                        ValueKind::Boolean => b.fmi2GetBoolean(
+                            component,
+                            vr_ptr,
+                            n,
+                            if null_values {
+                                std::ptr::null_mut()
+                            } else {
+                                ints.as_mut_ptr()
+                            },
+                        ),
+                        ValueKind::String => b.fmi2GetString(
+                            component,
+                            vr_ptr,
+                            n,
+                            if null_values {
+                                std::ptr::null_mut()
+                            } else {
+                                strings.as_mut_ptr()
+                            },
+                        ),
                     }
                 };
                 let valid = n == 0 || (!null_vr && !null_values && variables.is_some());
                 let allowed = self.allowed(AFTER_INSTANTIATED);
-                let expect = if n == 0 && allowed {
-                    Expect::Ok
-                } else {
-                    self.expect(AFTER_INSTANTIATED, valid)
+                let expect = match self.expect(AFTER_INSTANTIATED, valid) {
+                    // In the error state the standard allows gets "for debugging" and says the
+                    // values may be meaningless: a model that failed to initialise may have
+                    // none to give.
+                    Expect::Ok if self.model.state == Error && n > 0 => Expect::OkOrError,
+                    _ if n == 0 && allowed => Expect::Ok,
+                    other => other,
                 };
                 if status == OK && *kind == ValueKind::String {
                     for s in &strings[..n] {
@@ -728,9 +870,15 @@ impl<'s, 'l> Run<'s, 'l> {
                 let valid = n == 0
                     || (!null_vr
                         && variables.as_ref().is_some_and(|vs| {
-                            vs.iter().zip(&values).all(|(v, x)| self.settable(v) && Self::in_range(v, *x))
+                            vs.iter()
+                                .zip(&values)
+                                .all(|(v, x)| self.settable(v) && Self::in_range(v, *x))
                         }));
-                let vr_ptr = if null_vr { std::ptr::null() } else { vrs.as_ptr() };
+                let vr_ptr = if null_vr {
+                    std::ptr::null()
+                } else {
+                    vrs.as_ptr()
+                };
                 // SAFETY: n references (or NULL) and n values.
                 let status = unsafe { b.fmi2SetReal(component, vr_ptr, n, values.as_ptr()) };
                 (status, self.expect(SETTABLE, valid))
@@ -742,9 +890,15 @@ impl<'s, 'l> Run<'s, 'l> {
                 let valid = n == 0
                     || (!null_vr
                         && variables.as_ref().is_some_and(|vs| {
-                            vs.iter().zip(&values).all(|(v, x)| self.settable(v) && Self::in_range(v, f64::from(*x)))
+                            vs.iter()
+                                .zip(&values)
+                                .all(|(v, x)| self.settable(v) && Self::in_range(v, f64::from(*x)))
                         }));
-                let vr_ptr = if null_vr { std::ptr::null() } else { vrs.as_ptr() };
+                let vr_ptr = if null_vr {
+                    std::ptr::null()
+                } else {
+                    vrs.as_ptr()
+                };
                 // SAFETY: n references (or NULL) and n values.
                 let status = unsafe { b.fmi2SetInteger(component, vr_ptr, n, values.as_ptr()) };
                 (status, self.expect(SETTABLE, valid))
@@ -756,9 +910,15 @@ impl<'s, 'l> Run<'s, 'l> {
                 let valid = n == 0
                     || (!null_vr
                         && variables.as_ref().is_some_and(|vs| {
-                            vs.iter().zip(&values).all(|(v, x)| self.settable(v) && (*x == 0 || *x == 1))
+                            vs.iter()
+                                .zip(&values)
+                                .all(|(v, x)| self.settable(v) && (*x == 0 || *x == 1))
                         }));
-                let vr_ptr = if null_vr { std::ptr::null() } else { vrs.as_ptr() };
+                let vr_ptr = if null_vr {
+                    std::ptr::null()
+                } else {
+                    vrs.as_ptr()
+                };
                 // SAFETY: n references (or NULL) and n values.
                 let status = unsafe { b.fmi2SetBoolean(component, vr_ptr, n, values.as_ptr()) };
                 (status, self.expect(SETTABLE, valid))
@@ -768,38 +928,60 @@ impl<'s, 'l> Run<'s, 'l> {
                 let n = vrs.len();
                 let text = CString::new("fuzz").expect("no NUL");
                 let strings: Vec<c::fmi2String> = (0..n)
-                    .map(|_| if *null_string { std::ptr::null() } else { text.as_ptr() })
+                    .map(|_| {
+                        if *null_string {
+                            std::ptr::null()
+                        } else {
+                            text.as_ptr()
+                        }
+                    })
                     .collect();
                 let valid = n == 0
                     || (!null_vr
                         && !null_string
-                        && variables.as_ref().is_some_and(|vs| vs.iter().all(|v| self.settable(v))));
-                let vr_ptr = if null_vr { std::ptr::null() } else { vrs.as_ptr() };
+                        && variables
+                            .as_ref()
+                            .is_some_and(|vs| vs.iter().all(|v| self.settable(v))));
+                let vr_ptr = if null_vr {
+                    std::ptr::null()
+                } else {
+                    vrs.as_ptr()
+                };
                 // SAFETY: n references (or NULL) and n string pointers (some NULL on purpose).
                 let status = unsafe { b.fmi2SetString(component, vr_ptr, n, strings.as_ptr()) };
                 (status, self.expect(SETTABLE, valid))
             }
-            Call::SetDebugLogging { on, categories, null_array } => {
+            Call::SetDebugLogging {
+                on,
+                categories,
+                null_array,
+            } => {
                 let known = &self.interface.categories;
                 let names: Vec<CString> = categories
                     .iter()
                     .map(|c| match c {
-                        Some(i) if !known.is_empty() => CString::new(known[i % known.len()].as_str()).expect("no NUL"),
+                        Some(i) if !known.is_empty() => {
+                            CString::new(known[i % known.len()].as_str()).expect("no NUL")
+                        }
                         _ => CString::new("noSuchCategory%s").expect("no NUL"),
                     })
                     .collect();
                 let pointers: Vec<c::fmi2String> = names.iter().map(|n| n.as_ptr()).collect();
                 let n = pointers.len();
                 let null_array = *null_array && n > 0;
-                let valid = !null_array
-                    && categories.iter().all(|c| c.is_some() && !known.is_empty());
+                let valid =
+                    !null_array && categories.iter().all(|c| c.is_some() && !known.is_empty());
                 // SAFETY: n category strings, or NULL (which the FMU must refuse for n > 0).
                 let status = unsafe {
                     b.fmi2SetDebugLogging(
                         component,
                         *on as c::fmi2Boolean,
                         n,
-                        if null_array { std::ptr::null() } else { pointers.as_ptr() },
+                        if null_array {
+                            std::ptr::null()
+                        } else {
+                            pointers.as_ptr()
+                        },
                     )
                 };
                 (status, self.expect(LIVE, valid))
@@ -809,7 +991,8 @@ impl<'s, 'l> Run<'s, 'l> {
                     None => (std::ptr::null_mut(), None),
                     Some(which) => self.state_handle(which),
                 };
-                let valid = into.is_none() || index.is_some() || matches!(into, Some(StateRef::Null));
+                let valid =
+                    into.is_none() || index.is_some() || matches!(into, Some(StateRef::Null));
                 // SAFETY: a pointer to our handle variable.
                 let status = unsafe { b.fmi2GetFMUstate(component, &mut handle) };
                 let expect = self.expect(LIVE, valid);
@@ -818,7 +1001,10 @@ impl<'s, 'l> Run<'s, 'l> {
                     match index {
                         Some(i) => {
                             if self.states[i].0 != handle {
-                                return Err(fail("fmi2GetFMUstate into an existing state changed its handle".into()));
+                                return Err(fail(
+                                    "fmi2GetFMUstate into an existing state changed its handle"
+                                        .into(),
+                                ));
                             }
                             self.states[i].1 = snapshot;
                         }
@@ -862,7 +1048,15 @@ impl<'s, 'l> Run<'s, 'l> {
                 let mut size = 0usize;
                 // SAFETY: a pointer to our size, or NULL on purpose.
                 let status = unsafe {
-                    b.fmi2SerializedFMUstateSize(component, handle, if *null_size { std::ptr::null_mut() } else { &mut size })
+                    b.fmi2SerializedFMUstateSize(
+                        component,
+                        handle,
+                        if *null_size {
+                            std::ptr::null_mut()
+                        } else {
+                            &mut size
+                        },
+                    )
                 };
                 (status, self.expect(LIVE, index.is_some() && !null_size))
             }
@@ -919,7 +1113,12 @@ impl<'s, 'l> Run<'s, 'l> {
                 // SAFETY: `data` holds its length in bytes (a dangling but aligned pointer for
                 // an empty vector, which the FMU must refuse without reading).
                 let status = unsafe {
-                    b.fmi2DeSerializeFMUstate(component, data.as_ptr().cast(), data.len(), &mut handle)
+                    b.fmi2DeSerializeFMUstate(
+                        component,
+                        data.as_ptr().cast(),
+                        data.len(),
+                        &mut handle,
+                    )
                 };
                 let expect = self.expect(LIVE, snapshot.is_some());
                 if status == OK && expect == Expect::Ok {
@@ -927,7 +1126,11 @@ impl<'s, 'l> Run<'s, 'l> {
                 }
                 (status, expect)
             }
-            Call::Status { function, kind, null_value } => {
+            Call::Status {
+                function,
+                kind,
+                null_value,
+            } => {
                 let mut real = 0.0;
                 let mut int = 0i32;
                 let mut status_value: c::fmi2Status = 0;
@@ -937,21 +1140,55 @@ impl<'s, 'l> Run<'s, 'l> {
                 // SAFETY: pointers to our variables, or NULL on purpose.
                 let status = unsafe {
                     match function % 5 {
-                        0 => b.fmi2GetStatus(component, kind_c, if null { std::ptr::null_mut() } else { &mut status_value }),
-                        1 => b.fmi2GetRealStatus(component, kind_c, if null { std::ptr::null_mut() } else { &mut real }),
-                        2 => b.fmi2GetIntegerStatus(component, kind_c, if null { std::ptr::null_mut() } else { &mut int }),
-                        3 => b.fmi2GetBooleanStatus(component, kind_c, if null { std::ptr::null_mut() } else { &mut int }),
-                        _ => b.fmi2GetStringStatus(component, kind_c, if null { std::ptr::null_mut() } else { &mut string }),
+                        0 => b.fmi2GetStatus(
+                            component,
+                            kind_c,
+                            if null {
+                                std::ptr::null_mut()
+                            } else {
+                                &mut status_value
+                            },
+                        ),
+                        1 => b.fmi2GetRealStatus(
+                            component,
+                            kind_c,
+                            if null {
+                                std::ptr::null_mut()
+                            } else {
+                                &mut real
+                            },
+                        ),
+                        2 => b.fmi2GetIntegerStatus(
+                            component,
+                            kind_c,
+                            if null { std::ptr::null_mut() } else { &mut int },
+                        ),
+                        3 => b.fmi2GetBooleanStatus(
+                            component,
+                            kind_c,
+                            if null { std::ptr::null_mut() } else { &mut int },
+                        ),
+                        _ => b.fmi2GetStringStatus(
+                            component,
+                            kind_c,
+                            if null {
+                                std::ptr::null_mut()
+                            } else {
+                                &mut string
+                            },
+                        ),
                     }
                 };
                 // A synchronous slave answers fmi2LastSuccessfulTime (Real) and fmi2Terminated
                 // (Boolean); the pending and do-step statuses exist only for asynchronous steps.
                 let answered = matches!(
                     (function % 5, kind_c),
-                    (1, c::fmi2StatusKind_fmi2LastSuccessfulTime) | (3, c::fmi2StatusKind_fmi2Terminated)
+                    (1, c::fmi2StatusKind_fmi2LastSuccessfulTime)
+                        | (3, c::fmi2StatusKind_fmi2Terminated)
                 );
                 let expect = self.expect(STATUS, answered && !null);
-                if status == OK && function % 5 == 1 && real.to_bits() != self.model.time.to_bits() {
+                if status == OK && function % 5 == 1 && real.to_bits() != self.model.time.to_bits()
+                {
                     return Err(fail(format!(
                         "fmi2LastSuccessfulTime is {real}, the oracle's time {}",
                         self.model.time
@@ -970,21 +1207,43 @@ impl<'s, 'l> Run<'s, 'l> {
                 // SAFETY: one-element arrays for n = 1.
                 let status = unsafe {
                     match which % 3 {
-                        0 => b.fmi2GetDirectionalDerivative(component, vr.as_ptr(), 1, vr.as_ptr(), 1, [1.0].as_ptr(), out.as_mut_ptr()),
-                        1 => b.fmi2SetRealInputDerivatives(component, vr.as_ptr(), 1, [1].as_ptr(), [0.0].as_ptr()),
-                        _ => b.fmi2GetRealOutputDerivatives(component, vr.as_ptr(), 1, [1].as_ptr(), out.as_mut_ptr()),
+                        0 => b.fmi2GetDirectionalDerivative(
+                            component,
+                            vr.as_ptr(),
+                            1,
+                            vr.as_ptr(),
+                            1,
+                            [1.0].as_ptr(),
+                            out.as_mut_ptr(),
+                        ),
+                        1 => b.fmi2SetRealInputDerivatives(
+                            component,
+                            vr.as_ptr(),
+                            1,
+                            [1].as_ptr(),
+                            [0.0].as_ptr(),
+                        ),
+                        _ => b.fmi2GetRealOutputDerivatives(
+                            component,
+                            vr.as_ptr(),
+                            1,
+                            [1].as_ptr(),
+                            out.as_mut_ptr(),
+                        ),
                     }
                 };
                 (status, Expect::Error)
             }
             Call::ModelExchange(which) => {
-                let status = crate::conformance::call_model_exchange(instance, *which);
+                let status = call_model_exchange(b, component, *which);
                 (status, Expect::Error)
             }
             Call::WithoutInstance(which) => {
-                let status = call_without_instance(instance, std::ptr::null_mut(), *which);
+                let status = call_without_instance(b, std::ptr::null_mut(), *which);
                 if status != ERROR {
-                    return Err(fail(format!("a call with a NULL instance answered {status}")));
+                    return Err(fail(format!(
+                        "a call with a NULL instance answered {status}"
+                    )));
                 }
                 self.counts.calls += 1;
                 self.counts.errors += 1;
@@ -1011,11 +1270,20 @@ impl<'s, 'l> Run<'s, 'l> {
     }
 
     /// Compares a status with the expectation, checks the log, and moves the oracle's state.
-    fn check(&mut self, before: usize, status: c::fmi2Status, expect: Expect, call: &Call) -> Result<(), TestCaseError> {
+    fn check(
+        &mut self,
+        before: usize,
+        status: c::fmi2Status,
+        expect: Expect,
+        call: &Call,
+    ) -> Result<(), TestCaseError> {
         self.counts.calls += 1;
         let instance = self.instance.as_ref().expect("live");
         if status == FATAL {
-            return Err(fail(format!("{call:?} answered fmi2Fatal: {}", instance.last_error())));
+            return Err(fail(format!(
+                "{call:?} answered fmi2Fatal: {}",
+                instance.last_error()
+            )));
         }
         let fits = match expect {
             Expect::Ok => status == OK,
@@ -1031,14 +1299,18 @@ impl<'s, 'l> Run<'s, 'l> {
                 instance.messages().get(before..).unwrap_or_default()
             )));
         }
-        let logged = instance.messages()[before..].iter().any(|m| m.status >= ERROR || m.status == DISCARD);
+        let logged = instance.messages()[before..]
+            .iter()
+            .any(|m| m.status >= ERROR || m.status == DISCARD);
         match status {
             OK => self.counts.ok += 1,
             DISCARD => self.counts.discards += 1,
             _ => self.counts.errors += 1,
         }
         if status != OK && !logged {
-            return Err(fail(format!("{call:?} answered {status} without logging a reason")));
+            return Err(fail(format!(
+                "{call:?} answered {status} without logging a reason"
+            )));
         }
         // The state machine of the standard: any error leads to the error state.
         self.model.state = match (status, call) {
@@ -1084,12 +1356,13 @@ impl<'s, 'l> Run<'s, 'l> {
                     Call::GetState { .. } => 4,
                     _ => 5,
                 };
-                let probe = self.subject.instantiate("probe");
-                let status = call_without_instance(&probe, stale, which);
+                let status = call_without_instance(&library.binding, stale, which);
                 self.counts.calls += 1;
                 self.counts.errors += 1;
                 if status != ERROR {
-                    return Err(fail(format!("{call:?} on a freed instance answered {status}")));
+                    return Err(fail(format!(
+                        "{call:?} on a freed instance answered {status}"
+                    )));
                 }
                 Ok(())
             }
@@ -1097,9 +1370,45 @@ impl<'s, 'l> Run<'s, 'l> {
     }
 }
 
-/// Calls function `which` on `component` (NULL or freed), through `instance`'s library.
-fn call_without_instance(instance: &Instance<'_>, component: c::fmi2Component, which: u8) -> c::fmi2Status {
-    let b = &instance.library.binding;
+/// Calls Model Exchange function `which` (any state: a Co-Simulation FMU refuses them all).
+fn call_model_exchange(
+    b: &c::Fmi2Binding,
+    component: c::fmi2Component,
+    which: u8,
+) -> c::fmi2Status {
+    let mut real = [0.0f64];
+    let mut event_info = c::fmi2EventInfo {
+        newDiscreteStatesNeeded: 0,
+        terminateSimulation: 0,
+        nominalsOfContinuousStatesChanged: 0,
+        valuesOfContinuousStatesChanged: 0,
+        nextEventTimeDefined: 0,
+        nextEventTime: 0.0,
+    };
+    let (mut enter, mut terminate) = (0, 0);
+    // SAFETY: a live component; one-element arrays for n = 1 and pointers to our variables.
+    unsafe {
+        match which % 10 {
+            0 => b.fmi2EnterEventMode(component),
+            1 => b.fmi2NewDiscreteStates(component, &mut event_info),
+            2 => b.fmi2EnterContinuousTimeMode(component),
+            3 => b.fmi2CompletedIntegratorStep(component, 1, &mut enter, &mut terminate),
+            4 => b.fmi2SetTime(component, 0.0),
+            5 => b.fmi2SetContinuousStates(component, real.as_ptr(), 1),
+            6 => b.fmi2GetDerivatives(component, real.as_mut_ptr(), 1),
+            7 => b.fmi2GetEventIndicators(component, real.as_mut_ptr(), 1),
+            8 => b.fmi2GetContinuousStates(component, real.as_mut_ptr(), 1),
+            _ => b.fmi2GetNominalsOfContinuousStates(component, real.as_mut_ptr(), 1),
+        }
+    }
+}
+
+/// Calls function `which` on `component` (NULL or freed).
+fn call_without_instance(
+    b: &c::Fmi2Binding,
+    component: c::fmi2Component,
+    which: u8,
+) -> c::fmi2Status {
     let vr = [0u32];
     let mut value = [0.0f64];
     let mut state: c::fmi2FMUstate = std::ptr::null_mut();
@@ -1119,7 +1428,13 @@ fn call_without_instance(instance: &Instance<'_>, component: c::fmi2Component, w
 
 /// Runs `cases` generated sequences of up to `max_len` calls against the FMU of `subject`
 /// (seeded by `seed`, so a failure reproduces); panics with the shrunk failing sequence.
-pub fn campaign(subject: &Subject<'_>, interface: &Interface, cases: u32, max_len: usize, seed: u64) -> Counts {
+pub fn campaign(
+    subject: &Subject<'_>,
+    interface: &Interface,
+    cases: u32,
+    max_len: usize,
+    seed: u64,
+) -> Counts {
     let config = Config {
         cases,
         failure_persistence: None,
@@ -1130,7 +1445,10 @@ pub fn campaign(subject: &Subject<'_>, interface: &Interface, cases: u32, max_le
     seed_bytes[..8].copy_from_slice(&seed.to_le_bytes());
     let mut runner = TestRunner::new_with_rng(
         config,
-        proptest::test_runner::TestRng::from_seed(proptest::test_runner::RngAlgorithm::ChaCha, &seed_bytes),
+        proptest::test_runner::TestRng::from_seed(
+            proptest::test_runner::RngAlgorithm::ChaCha,
+            &seed_bytes,
+        ),
     );
     let total = std::cell::RefCell::new(Counts::default());
     let result = runner.run(&sequence(max_len), |calls| {

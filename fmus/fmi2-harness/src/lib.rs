@@ -407,3 +407,4 @@ pub fn exported_symbols(path: &Path) -> Result<Vec<String>, String> {
 pub use model_description::codegen::FMI2_FUNCTIONS;
 
 pub mod conformance;
+pub mod fuzz;

@@ -372,3 +372,13 @@ fn the_variable_tables_agree_with_a_search_of_the_model_description() {
         .verify_index()
         .expect("direct tables and binary search agree");
 }
+
+fmi2_harness::fuzz_tests!(
+    subject(),
+    concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../model-descriptions/Mariner.xml"
+    ),
+    100_000,
+    1
+);
