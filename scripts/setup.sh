@@ -7,8 +7,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # libclang-dev: bindgen of the `fmi` and `fmi-sys` crates; libfontconfig1-dev and a font: the
-# plots; binutils: nm for the exported-symbol check; python3-venv: the virtual environment.
-packages=(libclang-dev pkg-config libfontconfig1-dev fonts-dejavu-core binutils python3-venv)
+# plots; binutils: nm for the exported-symbol check; python3-venv: the virtual environment;
+# valgrind: the memory check of the generated FMI call sequences.
+packages=(libclang-dev pkg-config libfontconfig1-dev fonts-dejavu-core binutils python3-venv valgrind)
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")

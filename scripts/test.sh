@@ -16,5 +16,7 @@ echo "== cargo test"
 # tests load the packed FMUs.
 cargo build --workspace --quiet
 cargo test --workspace --quiet
+echo "== generated FMI call sequences under valgrind (memcheck)"
+bash scripts/fuzz-fmus.sh --valgrind
 echo "== the packed FMUs in fmpy and libcosim"
 .venv/bin/python -m pytest -q -p no:cacheprovider tests/python

@@ -6,6 +6,22 @@ use indicatif::{ProgressBar, ProgressStyle};
 use ship_cosim::identification::{self, DEFAULT_SEED, SAMPLE_TIME, TRAINING_SAMPLES};
 use std::path::PathBuf;
 
+/// Prints to stdout; a closed stdout (`ship-cosim ... | head`) is not an error worth a panic,
+/// which `println!` would make of it.
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout(), $($arg)*);
+    }};
+}
+
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
 #[derive(Parser)]
 #[command(version, about = "Fault-tolerant ship steering co-simulation kit")]
 struct Cli {
@@ -188,7 +204,7 @@ fn run(cli: Cli) -> Result<()> {
             signals
                 .write(&out)
                 .with_context(|| format!("writing {}", out.display()))?;
-            println!(
+            outln!(
                 "wrote {} samples ({} training pairs) to {}",
                 samples,
                 samples - 2,
@@ -318,7 +334,7 @@ fn run_system(args: &RunArgs) -> Result<()> {
     bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     if let Some(timings) = execution.timings() {
-        print!("{}", timing_table(execution.slave_names(), timings));
+        out!("{}", timing_table(execution.slave_names(), timings));
     }
     create_parent(&args.output)?;
     recorder
@@ -330,7 +346,7 @@ fn run_system(args: &RunArgs) -> Result<()> {
     match outcome.failure {
         None => {
             let simulated = outcome.end_time - execution.start_time();
-            println!(
+            outln!(
                 "ran {} steps to t = {} s in {elapsed:.4} s (real-time factor {:.0}); results in {}",
                 outcome.steps,
                 outcome.end_time,
@@ -431,7 +447,7 @@ fn sweep(
         }
     }
     let simulated = count as f64 * grid.stop;
-    println!(
+    outln!(
         "ran {count} scenarios of {} s on {threads} threads in {seconds:.3} s: {:.1} scenarios/s, \
          real-time factor {:.0}; {} failed; results in {}",
         grid.stop,
@@ -492,7 +508,7 @@ fn experiments(dir: &std::path::Path, out: &std::path::Path, step: f64) -> Resul
             Some(change) => Some(ex::metrics(&series, change)?),
             None => None,
         };
-        println!(
+        outln!(
             "{} ({}): {} steps in {seconds:.2} s",
             experiment.id,
             experiment.figure,
@@ -515,8 +531,8 @@ fn experiments(dir: &std::path::Path, out: &std::path::Path, step: f64) -> Resul
     std::fs::write(out.join("metrics.md"), &table)?;
     let runs: Vec<_> = outcomes.iter().map(|(e, o)| (*e, o)).collect();
     std::fs::write(out.join("report.html"), ex::report_html(&runs, &table))?;
-    print!("{table}");
-    println!(
+    out!("{table}");
+    outln!(
         "wrote the CSVs, plots (PNG, SVG), metrics.md and report.html to {}",
         out.display()
     );
@@ -555,7 +571,7 @@ fn inspect(path: &std::path::Path) -> Result<()> {
     if is_fmu {
         let fmu = ship_cosim::slave::Fmu::load(path)?;
         let description = fmu.description();
-        println!(
+        outln!(
             "{} ({}), FMI {}, GUID {}",
             description.model_name,
             description.model_identifier().unwrap_or("?"),
@@ -563,11 +579,17 @@ fn inspect(path: &std::path::Path) -> Result<()> {
             description.guid
         );
         if let Some(text) = &description.description {
-            println!("{text}");
+            outln!("{text}");
         }
-        println!(
+        outln!(
             "{:<18} {:>4} {:<8} {:<20} {:<11} {:<8} {:<8} start",
-            "variable", "vr", "type", "causality", "variability", "unit", "display"
+            "variable",
+            "vr",
+            "type",
+            "causality",
+            "variability",
+            "unit",
+            "display"
         );
         for v in &description.model_variables.variables {
             let start = match &v.value {
@@ -576,7 +598,7 @@ fn inspect(path: &std::path::Path) -> Result<()> {
                 model_description::VariableValue::Boolean(b) => b.start.map(|s| s.to_string()),
                 model_description::VariableValue::String(s) => s.start.clone(),
             };
-            println!(
+            outln!(
                 "{:<18} {:>4} {:<8} {:<20} {:<11} {:<8} {:<8} {}",
                 v.name,
                 v.value_reference,
@@ -593,24 +615,24 @@ fn inspect(path: &std::path::Path) -> Result<()> {
     let structure =
         ship_cosim::ssp::SystemStructure::from_path(path).map_err(|e| anyhow::anyhow!("{e}"))?;
     structure.validate().map_err(|e| anyhow::anyhow!("{e}"))?;
-    println!(
+    outln!(
         "system \"{}\" in {}",
         structure.system.name,
         structure.ssd_file.display()
     );
     for (name, file) in ship_cosim::execution::component_files(&structure) {
         match file {
-            Ok(file) => println!("  component {name}: {}", file.display()),
-            Err(message) => println!("  component {name}: {message}"),
+            Ok(file) => outln!("  component {name}: {}", file.display()),
+            Err(message) => outln!("  component {name}: {message}"),
         }
     }
     for connection in &structure.system.connections {
         if let Some(flow) = structure.system.flow(connection) {
-            println!("  {} -> {}", flow.from, flow.to);
+            outln!("  {} -> {}", flow.from, flow.to);
         }
     }
     let order = structure.execution_order();
-    println!(
+    outln!(
         "  Gauss-Seidel order: {}",
         order.names(&structure.system).join(", ")
     );
@@ -652,8 +674,8 @@ fn train(
     })?;
     let elapsed = started.elapsed();
     bar.finish_and_clear();
-    println!("{}", result.fis.summary(u.len() - 2));
-    println!(
+    outln!("{}", result.fis.summary(u.len() - 2));
+    outln!(
         "trained {} epochs in {:.2} s; minimum training RMSE {:.6} deg at epoch {}",
         result.history.rmse.len(),
         elapsed.as_secs_f64(),
@@ -689,16 +711,19 @@ fn train(
     let u_test = identification::sinusoid_test_input(3001, SAMPLE_TIME);
     let y_test = identification::simulate_gear(&u_test, SAMPLE_TIME)?;
     let (test, _, free) = identification::errors(&result.fis, &u_test, &y_test)?;
-    println!(
+    outln!(
         "training data: one-step-ahead RMSE {:.4} deg (max {:.3}), free-run RMSE {:.4} deg (max {:.3})",
         training.one_step_rmse,
         training.one_step_max,
         training.free_run_rmse,
         training.free_run_max
     );
-    println!(
+    outln!(
         "sinusoid test (Fig. 6): one-step-ahead RMSE {:.4} deg (max {:.3}), free-run RMSE {:.4} deg (max {:.3})",
-        test.one_step_rmse, test.one_step_max, test.free_run_rmse, test.free_run_max
+        test.one_step_rmse,
+        test.one_step_max,
+        test.free_run_rmse,
+        test.free_run_max
     );
     if let Some(report) = report {
         let text = format!(
@@ -722,7 +747,7 @@ fn train(
         &result,
         (&u_test, &y_test, &free),
     )?;
-    println!(
+    outln!(
         "wrote {}, {}, {} and the figures in {}",
         json.display(),
         fis.display(),

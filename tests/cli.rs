@@ -169,3 +169,29 @@ fn a_stop_time_beyond_the_default_experiment_is_given_to_the_fmus() {
     );
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn a_closed_stdout_is_not_a_panic() {
+    packed_fmus_exist();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ship-cosim"))
+        .args([
+            "run",
+            "experiments/a1-1/SystemStructure.ssd",
+            "--stop",
+            "20",
+            "--timing",
+            "--output",
+        ])
+        .arg(std::env::temp_dir().join(format!("cli-pipe-{}.csv", std::process::id())))
+        .current_dir(ROOT)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Like `ship-cosim ... | head -0`: the reader is gone before anything is printed.
+    drop(child.stdout.take());
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(output.status.code(), Some(0), "{stderr}");
+}

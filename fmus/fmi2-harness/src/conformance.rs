@@ -478,6 +478,128 @@ pub fn instances_are_independent(subject: &Subject<'_>) {
     });
 }
 
+/// FMU states at random points of a run (proptest picks the point, how far the instance runs
+/// on before it is rolled back, and a divisor for the redone step): get, serialise, free,
+/// deserialise and set, in the same instance and in a fresh one, and the continuation is
+/// bit-for-bit the uninterrupted run; rolling back and redoing the step in 2 to 8 smaller
+/// steps works, ends at the same time, and equals a fresh run of the same steps.
+pub fn states_round_trip_at_random_points(subject: &Subject<'_>, cases: u32) {
+    use proptest::prelude::*;
+    use proptest::test_runner::{Config, TestCaseError, TestRunner};
+    const END: usize = 160;
+    let reference = {
+        let i = subject.ready("uninterrupted");
+        subject.run(&i, 0, END)
+    };
+    let mut runner = TestRunner::new(Config {
+        cases,
+        failure_persistence: None,
+        ..Config::default()
+    });
+    let strategy = (1..END - 10, 1..40usize, 2..=8u32);
+    let result = runner.run(&strategy, |(split, wander, divisor)| {
+        let i = subject.ready("round-trip");
+        prop_assert_eq!(&subject.run(&i, 0, split), &reference[..split]);
+        let state = i.get_state().expect("fmi2GetFMUstate");
+        let bytes = i.serialize(state).expect("serialise");
+        let mut handle = state;
+        prop_assert_eq!(i.free_state(&mut handle), OK);
+        // Run on with another input, as a master trying a step would, then roll back.
+        for n in split..(split + wander).min(END) {
+            let t = n as f64 * subject.step;
+            prop_assert_eq!(
+                i.set_real(&[subject.input], &[-(subject.input_signal)(t)]),
+                OK
+            );
+            prop_assert_eq!(i.do_step(t, subject.step), OK, "{}", i.last_error());
+        }
+        let restored = i.deserialize(&bytes).expect("deserialise");
+        prop_assert_eq!(i.set_state(restored), OK, "{}", i.last_error());
+        prop_assert_eq!(
+            &subject.run(&i, split, END),
+            &reference[split..],
+            "in place"
+        );
+        // The same bytes in a fresh instance.
+        let j = subject.instantiate("fresh");
+        let restored = j.deserialize(&bytes).expect("deserialise");
+        prop_assert_eq!(j.set_state(restored), OK, "{}", j.last_error());
+        prop_assert_eq!(
+            &subject.run(&j, split, END),
+            &reference[split..],
+            "fresh instance"
+        );
+        // Roll back and redo the step at `split` in `divisor` smaller steps.
+        prop_assert_eq!(j.set_state(restored), OK);
+        let redo = |k: &Instance<'_>| -> Result<Vec<f64>, TestCaseError> {
+            let t = split as f64 * subject.step;
+            let h = subject.step / f64::from(divisor);
+            prop_assert_eq!(
+                k.set_real(&[subject.input], &[(subject.input_signal)(t)]),
+                OK
+            );
+            for m in 0..divisor {
+                let point = t + f64::from(m) * h;
+                prop_assert_eq!(k.do_step(point, h), OK, "{}", k.last_error());
+            }
+            let time = k
+                .real_status(c::fmi2StatusKind_fmi2LastSuccessfulTime)
+                .expect("time");
+            prop_assert!((time - (t + subject.step)).abs() < 1e-9, "ends at {}", time);
+            let outputs = k.get_real(subject.outputs).expect("outputs");
+            prop_assert!(outputs.iter().all(|v| v.is_finite()), "{:?}", outputs);
+            Ok(outputs)
+        };
+        let redone = redo(&j)?;
+        let replay = subject.ready("replay");
+        subject.run(&replay, 0, split);
+        prop_assert_eq!(redo(&replay)?, redone, "the redo replays bit for bit");
+        Ok(())
+    });
+    if let Err(error) = result {
+        panic!("FMU state round trip failed: {error}");
+    }
+}
+
+/// Many instances in one process, each stepped on a thread of its own at the same time and
+/// driven by an input of its own, give bit for bit what each gives alone.
+pub fn many_instances_on_many_threads(subject: &Subject<'_>, instances: usize) {
+    let scaled = |k: usize, t: f64| (subject.input_signal)(t) * (1.0 - 0.05 * k as f64);
+    let run = |k: usize| -> Vec<Vec<f64>> {
+        let i = subject.ready(&format!("instance-{k}"));
+        (0..120)
+            .map(|n| {
+                let t = n as f64 * subject.step;
+                assert_eq!(i.set_real(&[subject.input], &[scaled(k, t)]), OK);
+                assert_eq!(i.do_step(t, subject.step), OK, "{}", i.last_error());
+                i.get_real(subject.outputs).expect("outputs")
+            })
+            .collect()
+    };
+    let alone: Vec<_> = (0..instances).map(run).collect();
+    let barrier = std::sync::Barrier::new(instances);
+    let together: Vec<_> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..instances)
+            .map(|k| {
+                let (run, barrier) = (&run, &barrier);
+                scope.spawn(move || {
+                    barrier.wait();
+                    run(k)
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("thread"))
+            .collect()
+    });
+    for (k, (a, b)) in alone.iter().zip(&together).enumerate() {
+        assert_eq!(a, b, "instance {k} on its own thread");
+    }
+    // The inputs differ, so the runs do (a test that cannot fail otherwise).
+    assert_ne!(alone[0], alone[instances - 1]);
+}
+
 /// Messages reach the logger formatted with "%s": a '%' in a message arrives intact.
 pub fn logging_goes_through_the_callback(subject: &Subject<'_>) {
     let i = subject.ready("logging");
@@ -708,6 +830,14 @@ macro_rules! conformance_tests {
         #[test]
         fn logging_goes_through_the_callback() {
             $crate::conformance::logging_goes_through_the_callback(&$subject);
+        }
+        #[test]
+        fn states_round_trip_at_random_points() {
+            $crate::conformance::states_round_trip_at_random_points(&$subject, 256);
+        }
+        #[test]
+        fn many_instances_on_many_threads() {
+            $crate::conformance::many_instances_on_many_threads(&$subject, 16);
         }
     };
 }

@@ -325,16 +325,24 @@ fn exit_init_error(settings: &[(u32, f64)]) -> String {
 
 #[test]
 fn bad_parameters_fail_initialisation_naming_the_parameter() {
-    let message = exit_init_error(&[(U0, 0.0)]);
-    assert!(message.contains("U0 = 0"), "{message}");
-    let message = exit_init_error(&[(INTEGRATOR_STEP, 0.0)]);
-    assert!(message.contains("integrator_step = 0"), "{message}");
-    let message = exit_init_error(&[(L, 0.0)]);
-    assert!(message.contains("parameter L = 0"), "{message}");
-    // A start state with no speed through the water.
+    // A start state with no speed through the water: each value is valid, together not.
     let message = exit_init_error(&[(U_START, -DESIGN_SPEED)]);
     assert!(message.contains("u_start"), "{message}");
-    // Below min the setter refuses already.
+    // Values that must be positive have a positive min: the setter refuses zero already (a
+    // zero or subnormal integrator step would make one step run for ever).
+    for (vr, name) in [
+        (U0, "U0"),
+        (INTEGRATOR_STEP, "integrator_step"),
+        (L, "\"L\""),
+    ] {
+        let i = instance("zero");
+        assert_eq!(i.set_real(&[vr], &[0.0]), ERROR);
+        let error = i.last_error();
+        assert!(
+            error.contains(name) && error.contains("below its min"),
+            "{error}"
+        );
+    }
     let i = instance("negative");
     assert_eq!(i.set_real(&[U0], &[-1.0]), ERROR);
     assert!(i.last_error().contains("min"), "{}", i.last_error());
