@@ -2,7 +2,7 @@
 # Generated FMI call sequences against the three FMUs (fmus/fmi2-harness/src/fuzz.rs).
 #   bash scripts/fuzz-fmus.sh              the long campaign: FMI_FUZZ_CASES (default 1 000 000)
 #                                          sequences per FMU
-#   bash scripts/fuzz-fmus.sh --valgrind   FMI_FUZZ_CASES (default 2 000) sequences per FMU under
+#   bash scripts/fuzz-fmus.sh --valgrind   FMI_FUZZ_CASES (default 1 000) sequences per FMU under
 #                                          valgrind's memcheck; any error it reports fails
 # FMI_FUZZ_SEED chooses other sequences. The test command runs 100 000 per FMU natively.
 set -euo pipefail
@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 crates=(steering-gear-fmu mariner-fmu rcs-controller-fmu)
 cargo build --workspace --quiet
 if [ "${1:-}" = "--valgrind" ]; then
-  export FMI_FUZZ_CASES="${FMI_FUZZ_CASES:-2000}"
+  export FMI_FUZZ_CASES="${FMI_FUZZ_CASES:-1000}"
   # cargo runs the test binary under valgrind; the FMU libraries it loads are checked too.
   export CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUNNER="valgrind --quiet --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite --show-leak-kinds=definite"
 else

@@ -325,7 +325,7 @@ fn mutated_sweep_files_parse_or_fail_naming_the_file() {
         })?;
         match outcome {
             Ok(sweep) => {
-                prop_assert!(sweep.len() >= 1);
+                prop_assert!(!sweep.is_empty());
                 parsed.set(parsed.get() + 1);
             }
             Err(error) => {
