@@ -10,6 +10,17 @@ cd "$(dirname "$0")/.."
 crates=(steering-gear-fmu mariner-fmu rcs-controller-fmu)
 cargo build --workspace --quiet
 if [ "${1:-}" = "--valgrind" ]; then
+  # The checker must be armed: a use after free in a small C program has to be reported.
+  probe=$(mktemp -d)
+  printf '#include <stdlib.h>\nint main(void) { int *p = malloc(sizeof *p); *p = 1; free(p); return *p; }\n' >"$probe/uaf.c"
+  cc -O0 -o "$probe/uaf" "$probe/uaf.c"
+  caught=0
+  valgrind --quiet --error-exitcode=99 "$probe/uaf" 2>/dev/null || caught=$?
+  rm -rf "$probe"
+  if [ "$caught" -ne 99 ]; then
+    echo "fuzz: valgrind did not report a use after free (exit $caught)"
+    exit 1
+  fi
   export FMI_FUZZ_CASES="${FMI_FUZZ_CASES:-1000}"
   # cargo runs the test binary under valgrind; the FMU libraries it loads are checked too.
   export CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUNNER="valgrind --quiet --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite --show-leak-kinds=definite"

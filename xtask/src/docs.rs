@@ -161,7 +161,8 @@ E. Omerdic, G. Roberts and Z. Vukic, <em>Reconfigurable control system for ship 
 <h2>Figures</h2>
 {figure_html}
 <h2>Capabilities and logging</h2>
-<p>Variable communication step sizes; FMU state get/set and serialisation (a versioned, checksummed format; a corrupt or
+<p>Variable communication step sizes up to 10<sup>5</sup> s per fmi2DoStep (a longer step is refused with
+fmi2Error, so that an absurd step cannot run for ever); FMU state get/set and serialisation (a versioned, checksummed format; a corrupt or
 foreign buffer is refused with fmi2Error); no directional derivatives, no input interpolation. Every call is checked
 against the FMI 2.0 state machine, and every error status comes with a log message naming the function and variable.
 Warnings and errors are always reported; the other categories follow <code>fmi2SetDebugLogging</code>:</p>
