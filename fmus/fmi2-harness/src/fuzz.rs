@@ -203,8 +203,9 @@ pub enum Bytes {
 /// One call of a sequence.
 #[derive(Debug, Clone)]
 pub enum Call {
-    /// A correct instantiation when the instance is gone (else one with `bad` arguments,
-    /// which must give NULL).
+    /// With a live instance: an instantiation with bad arguments (chosen by `bad`), which
+    /// must give NULL and leave the instance alone. With the instance freed: `bad = 0`
+    /// instantiates anew, anything else calls the freed handle.
     Instantiate {
         bad: u8,
     },
@@ -1336,7 +1337,6 @@ impl<'a> Run<'a> {
             Call::Instantiate { bad: 0 } | Call::Ready => {
                 self.instance = Some(self.subject.instantiate("fuzz-again"));
                 self.model = Model::instantiated();
-                self.saved.retain(|_| true);
                 Ok(())
             }
             Call::Free => {
