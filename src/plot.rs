@@ -94,6 +94,7 @@ enum Figure<'a> {
         y_label: &'a str,
         series: &'a [Series<'a>],
     },
+    HeatMap(&'a HeatMap<'a>),
 }
 
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, figure: &Figure<'_>) -> DrawResult {
@@ -109,6 +110,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, figure: &Figure<'_>) 
             y_label,
             series,
         } => draw_track(root, title, x_label, y_label, series),
+        Figure::HeatMap(map) => draw_heat_map(root, map),
     }
 }
 
@@ -278,29 +280,11 @@ pub fn heat_map(path: &Path, map: &HeatMap<'_>) -> Result<(), PlotError> {
             what: "no levels".into(),
         });
     }
-    let error = |message: String| PlotError::Draw {
-        path: path.display().to_string(),
-        message,
-    };
     let size = (
         (180 + 70 * map.x_levels.len() as u32).clamp(640, 1800),
         (160 + 44 * map.y_levels.len() as u32).clamp(420, 1400),
     );
-    match path.extension().and_then(|e| e.to_str()) {
-        Some("png") => {
-            let root = BitMapBackend::new(path, size).into_drawing_area();
-            draw_heat_map(&root, map).map_err(error)?;
-            root.present().map_err(|e| error(e.to_string()))
-        }
-        Some("svg") => {
-            let root = SVGBackend::new(path, size).into_drawing_area();
-            draw_heat_map(&root, map).map_err(error)?;
-            root.present().map_err(|e| error(e.to_string()))
-        }
-        _ => Err(PlotError::Extension {
-            path: path.display().to_string(),
-        }),
-    }
+    render(path, size, &Figure::HeatMap(map))
 }
 
 fn draw_heat_map<DB: DrawingBackend>(

@@ -1,10 +1,11 @@
 //! The command line on bad input and on failures mid-run: a clear message naming the file,
 //! line, FMU or time, a non-zero exit, and the results so far kept.
 
+mod common;
+
+use common::{ROOT, packed_fmus_exist};
 use std::path::{Path, PathBuf};
 use std::process::Command;
-
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 fn ship_cosim(args: &[&str]) -> (bool, String) {
     let output = Command::new(env!("CARGO_BIN_EXE_ship-cosim"))
@@ -19,18 +20,7 @@ fn ship_cosim(args: &[&str]) -> (bool, String) {
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cli-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn packed_fmus_exist() {
-    assert!(
-        Path::new(ROOT)
-            .join("target/fmu/RcsController.fmu")
-            .exists(),
-        "run `cargo xtask package` first"
-    );
+    common::scratch("cli", name)
 }
 
 #[test]

@@ -1,25 +1,15 @@
 //! Scenario events on the coupled system: overrides and biases on connected and unconnected
 //! variables, and their release, through the real FMUs.
 
+mod common;
+
 use ship_cosim::execution::{self, Execution, Recorder, ScenarioManipulator};
 use ship_cosim::scenario::Action;
-use ship_cosim::ssp::{SystemStructure, Value};
-use std::path::Path;
-
-fn a1_1() -> (Execution, Vec<execution::Binding>) {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    assert!(
-        root.join("target/fmu/RcsController.fmu").exists(),
-        "run `cargo xtask package` first"
-    );
-    let structure =
-        SystemStructure::from_path(root.join("experiments/a1-1/SystemStructure.ssd")).unwrap();
-    Execution::from_system(&structure, 0.1).unwrap()
-}
+use ship_cosim::ssp::Value;
 
 #[test]
 fn biases_add_to_the_value_once_and_releases_restore_it() {
-    let (mut execution, parameters) = a1_1();
+    let (mut execution, parameters) = common::load_experiment("a1-1");
     let probe = |e: &Execution, path: &str| e.probe(path).unwrap();
     let (psi_d, gear_delta, ship_delta, gear_command, rcs_command) = (
         probe(&execution, "rcs.psi_d"),

@@ -3,9 +3,9 @@
 //! point, the heading kept, and the process's memory flat (resident set sampled every
 //! simulated hour). Alone in its test binary, so that nothing else moves the memory.
 
+mod common;
+
 use ship_cosim::execution::{self, Execution, ExecutionError, Observer, Probe};
-use ship_cosim::ssp::SystemStructure;
-use std::path::Path;
 
 const HOUR_STEPS: u64 = 36_000;
 
@@ -66,14 +66,7 @@ impl Observer for Watch {
 
 #[test]
 fn twenty_four_hours_of_course_keeping() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    assert!(
-        root.join("target/fmu/RcsController.fmu").exists(),
-        "run `cargo xtask package` first"
-    );
-    let structure =
-        SystemStructure::from_path(root.join("experiments/a1-1/SystemStructure.ssd")).unwrap();
-    let (mut execution, parameters) = Execution::from_system(&structure, 0.1).unwrap();
+    let (mut execution, parameters) = common::load_experiment("a1-1");
     let stop = 24.0 * 3600.0;
     execution.set_stop_time(Some(stop));
     execution.initialize(&parameters).unwrap();

@@ -5,6 +5,9 @@
 //! names the file (or the FMU); none may panic. A sample goes through the command line, which
 //! must exit with status 1 and a message, never with a panic's 101.
 
+mod common;
+
+use common::{ROOT, packed_fmus_exist};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 use ship_cosim::execution::{Execution, ScenarioManipulator};
@@ -16,21 +19,8 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("malformed-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn packed_fmus_exist() {
-    assert!(
-        Path::new(ROOT)
-            .join("target/fmu/RcsController.fmu")
-            .exists(),
-        "run `cargo xtask package` first"
-    );
+    common::scratch("malformed", name)
 }
 
 /// B6-2's system with absolute FMU paths, so that it can live in a scratch folder.

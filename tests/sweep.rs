@@ -4,24 +4,14 @@
 
 use ship_cosim::experiments::{self, CLOSED_LOOP_VARIABLES};
 use ship_cosim::sweep::{self, Row, Sweep};
+mod common;
+
+use common::{ROOT, packed_fmus_exist};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("sweep-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn packed_fmus_exist() {
-    assert!(
-        Path::new(ROOT)
-            .join("target/fmu/RcsController.fmu")
-            .exists(),
-        "run `cargo xtask package` first"
-    );
+    common::scratch("sweep", name)
 }
 
 fn experiment(id: &str, file: &str) -> String {

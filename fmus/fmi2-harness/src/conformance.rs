@@ -683,14 +683,7 @@ fn call_through_c(
     let mut status_value: c::fmi2Status = 0;
     let text = CString::new("x").unwrap();
     let strings = [text.as_ptr()];
-    let mut event_info = c::fmi2EventInfo {
-        newDiscreteStatesNeeded: 0,
-        terminateSimulation: 0,
-        nominalsOfContinuousStatesChanged: 0,
-        valuesOfContinuousStatesChanged: 0,
-        nextEventTimeDefined: 0,
-        nextEventTime: 0.0,
-    };
+    let me = |which| crate::fuzz::call_model_exchange(b, component, which);
     // SAFETY: every pointer passed is valid for the number of elements announced (one), and
     // the component is live.
     unsafe {
@@ -775,21 +768,16 @@ fn call_through_c(
                 c::fmi2StatusKind_fmi2PendingStatus,
                 string.as_mut_ptr(),
             ),
-            F::EnterEventMode => b.fmi2EnterEventMode(component),
-            F::NewDiscreteStates => b.fmi2NewDiscreteStates(component, &mut event_info),
-            F::EnterContinuousTimeMode => b.fmi2EnterContinuousTimeMode(component),
-            F::CompletedIntegratorStep => {
-                let (mut enter, mut terminate) = (0, 0);
-                b.fmi2CompletedIntegratorStep(component, 1, &mut enter, &mut terminate)
-            }
-            F::SetTime => b.fmi2SetTime(component, 0.0),
-            F::SetContinuousStates => b.fmi2SetContinuousStates(component, real.as_ptr(), 1),
-            F::GetDerivatives => b.fmi2GetDerivatives(component, real.as_mut_ptr(), 1),
-            F::GetEventIndicators => b.fmi2GetEventIndicators(component, real.as_mut_ptr(), 1),
-            F::GetContinuousStates => b.fmi2GetContinuousStates(component, real.as_mut_ptr(), 1),
-            F::GetNominalsOfContinuousStates => {
-                b.fmi2GetNominalsOfContinuousStates(component, real.as_mut_ptr(), 1)
-            }
+            F::EnterEventMode => me(0),
+            F::NewDiscreteStates => me(1),
+            F::EnterContinuousTimeMode => me(2),
+            F::CompletedIntegratorStep => me(3),
+            F::SetTime => me(4),
+            F::SetContinuousStates => me(5),
+            F::GetDerivatives => me(6),
+            F::GetEventIndicators => me(7),
+            F::GetContinuousStates => me(8),
+            F::GetNominalsOfContinuousStates => me(9),
         }
     }
 }

@@ -483,6 +483,28 @@ impl std::ops::AddAssign for Counts {
     }
 }
 
+/// The arguments of an fmi2SetXXX call, and the oracle's verdict on them.
+struct Set<T> {
+    vrs: Vec<u32>,
+    null_vr: bool,
+    values: Vec<T>,
+    valid: bool,
+}
+
+impl<T> Set<T> {
+    fn n(&self) -> usize {
+        self.vrs.len()
+    }
+
+    fn vr_ptr(&self) -> *const u32 {
+        if self.null_vr {
+            std::ptr::null()
+        } else {
+            self.vrs.as_ptr()
+        }
+    }
+}
+
 /// The state of one sequence's run.
 struct Run<'a> {
     subject: &'a Subject<'a>,
@@ -609,6 +631,32 @@ impl<'a> Run<'a> {
                         && variable.variability == Variability::Tunable)
             }
             _ => false,
+        }
+    }
+
+    /// The arguments of a set of `kind` and whether the standard lets it succeed: every
+    /// reference valid, every variable settable now, every value `acceptable`.
+    fn prepare_set<T: Copy>(
+        &self,
+        kind: ValueKind,
+        refs: &Refs,
+        values: &[T],
+        acceptable: impl Fn(&Variable, &T) -> bool,
+    ) -> Set<T> {
+        let (vrs, null_vr, variables) = self.resolve(kind, refs);
+        let values: Vec<T> = (0..vrs.len()).map(|i| values[i % values.len()]).collect();
+        let valid = vrs.is_empty()
+            || (!null_vr
+                && variables.as_ref().is_some_and(|vs| {
+                    vs.iter()
+                        .zip(&values)
+                        .all(|(v, x)| self.settable(v) && acceptable(v, x))
+                }));
+        Set {
+            vrs,
+            null_vr,
+            values,
+            valid,
         }
     }
 
@@ -865,64 +913,31 @@ impl<'a> Run<'a> {
                 (status, expect)
             }
             Call::SetReal { refs, values } => {
-                let (vrs, null_vr, variables) = self.resolve(ValueKind::Real, refs);
-                let n = vrs.len();
-                let values: Vec<f64> = (0..n).map(|i| values[i % values.len()]).collect();
-                let valid = n == 0
-                    || (!null_vr
-                        && variables.as_ref().is_some_and(|vs| {
-                            vs.iter()
-                                .zip(&values)
-                                .all(|(v, x)| self.settable(v) && Self::in_range(v, *x))
-                        }));
-                let vr_ptr = if null_vr {
-                    std::ptr::null()
-                } else {
-                    vrs.as_ptr()
-                };
+                let set =
+                    self.prepare_set(ValueKind::Real, refs, values, |v, x| Self::in_range(v, *x));
                 // SAFETY: n references (or NULL) and n values.
-                let status = unsafe { b.fmi2SetReal(component, vr_ptr, n, values.as_ptr()) };
-                (status, self.expect(SETTABLE, valid))
+                let status =
+                    unsafe { b.fmi2SetReal(component, set.vr_ptr(), set.n(), set.values.as_ptr()) };
+                (status, self.expect(SETTABLE, set.valid))
             }
             Call::SetInteger { refs, values } => {
-                let (vrs, null_vr, variables) = self.resolve(ValueKind::Integer, refs);
-                let n = vrs.len();
-                let values: Vec<i32> = (0..n).map(|i| values[i % values.len()]).collect();
-                let valid = n == 0
-                    || (!null_vr
-                        && variables.as_ref().is_some_and(|vs| {
-                            vs.iter()
-                                .zip(&values)
-                                .all(|(v, x)| self.settable(v) && Self::in_range(v, f64::from(*x)))
-                        }));
-                let vr_ptr = if null_vr {
-                    std::ptr::null()
-                } else {
-                    vrs.as_ptr()
-                };
+                let set = self.prepare_set(ValueKind::Integer, refs, values, |v, x| {
+                    Self::in_range(v, f64::from(*x))
+                });
                 // SAFETY: n references (or NULL) and n values.
-                let status = unsafe { b.fmi2SetInteger(component, vr_ptr, n, values.as_ptr()) };
-                (status, self.expect(SETTABLE, valid))
+                let status = unsafe {
+                    b.fmi2SetInteger(component, set.vr_ptr(), set.n(), set.values.as_ptr())
+                };
+                (status, self.expect(SETTABLE, set.valid))
             }
             Call::SetBoolean { refs, values } => {
-                let (vrs, null_vr, variables) = self.resolve(ValueKind::Boolean, refs);
-                let n = vrs.len();
-                let values: Vec<i32> = (0..n).map(|i| values[i % values.len()]).collect();
-                let valid = n == 0
-                    || (!null_vr
-                        && variables.as_ref().is_some_and(|vs| {
-                            vs.iter()
-                                .zip(&values)
-                                .all(|(v, x)| self.settable(v) && (*x == 0 || *x == 1))
-                        }));
-                let vr_ptr = if null_vr {
-                    std::ptr::null()
-                } else {
-                    vrs.as_ptr()
-                };
+                let set =
+                    self.prepare_set(ValueKind::Boolean, refs, values, |_, x| *x == 0 || *x == 1);
                 // SAFETY: n references (or NULL) and n values.
-                let status = unsafe { b.fmi2SetBoolean(component, vr_ptr, n, values.as_ptr()) };
-                (status, self.expect(SETTABLE, valid))
+                let status = unsafe {
+                    b.fmi2SetBoolean(component, set.vr_ptr(), set.n(), set.values.as_ptr())
+                };
+                (status, self.expect(SETTABLE, set.valid))
             }
             Call::SetString { refs, null_string } => {
                 let (vrs, null_vr, variables) = self.resolve(ValueKind::String, refs);
@@ -1371,7 +1386,7 @@ impl<'a> Run<'a> {
 }
 
 /// Calls Model Exchange function `which` (any state: a Co-Simulation FMU refuses them all).
-fn call_model_exchange(
+pub(crate) fn call_model_exchange(
     b: &c::Fmi2Binding,
     component: c::fmi2Component,
     which: u8,
