@@ -4,7 +4,9 @@
 #    Rust master (SSPs and scenarios in experiments/): CSVs, plots, metrics, report.html;
 #  - out/fig8/: the actuator experiment of Fig. 8, run by fmpy on the packed SteeringGear FMU;
 #  - out/manoeuvres/: IMO turning circles and 20/20 zig-zag of the Mariner FMU;
-#  - out/identification/: the ANFIS identifier trained from the checked-in data, Figs. 3-6.
+#  - out/identification/: the ANFIS identifier trained from the checked-in data, Figs. 3-6;
+#  - out/sweep/: the fault-tolerance study sweeps/fault-grid.yaml (1000 scenarios, all cores):
+#    sweep.csv and the heat map of the command's total variation over the K1 and K2 faults.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -24,4 +26,5 @@ cargo xtask manoeuvres --out out/manoeuvres
 cargo run --quiet --release -- anfis train --out out/identification --figures out/identification
 
 cargo run --quiet --release -- experiments --out out/experiments
+cargo run --quiet --release -- sweep sweeps/fault-grid.yaml --out out/sweep
 echo "main: results in out/"

@@ -295,7 +295,7 @@ fn draw_heat_map<DB: DrawingBackend>(
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(e)?;
     let (width, _) = root.dim_in_pixel();
-    let (plot_area, scale_area) = root.split_horizontally(width.saturating_sub(110));
+    let (plot_area, scale_area) = root.split_horizontally(width.saturating_sub(120));
     let finite = map.values.iter().flatten().filter(|v| v.is_finite());
     let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
         (lo.min(v), hi.max(v))
@@ -375,15 +375,27 @@ fn draw_heat_map<DB: DrawingBackend>(
     let mut scale = ChartBuilder::on(&scale_area)
         .margin_top(40)
         .margin_bottom(54)
-        .margin_right(10)
-        .y_label_area_size(60)
+        .margin_right(4)
+        .y_label_area_size(80)
         .build_cartesian_2d(0.0..1.0, lo..hi)
         .map_err(e)?;
+    let span = hi - lo;
+    let decimals = if span >= 100.0 {
+        0
+    } else if span >= 1.0 {
+        1
+    } else {
+        3
+    };
     scale
         .configure_mesh()
         .disable_mesh()
         .disable_x_axis()
         .y_desc(map.metric)
+        .axis_desc_style(("sans-serif", 14))
+        .y_label_style(("sans-serif", 12))
+        .y_labels(8)
+        .y_label_formatter(&|v| format!("{v:.decimals$}"))
         .draw()
         .map_err(e)?;
     let bands = 64;
