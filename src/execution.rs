@@ -243,8 +243,8 @@ struct HeldVariable {
     slave: usize,
     variable: VariableRef,
     held: Held,
-    /// The connection into the variable, if any (a bias adds to its value).
-    link: Option<usize>,
+    /// The connection into the variable (a bias adds to the value it brings).
+    link: usize,
 }
 
 /// The Real links out of each slave.
@@ -612,7 +612,7 @@ impl Execution {
             .links
             .iter()
             .position(|l| l.to.0 == slave && l.to.1.value_reference == vr);
-        if link.is_none() {
+        let Some(link) = link else {
             let position = self
                 .unconnected_bases
                 .iter()
@@ -636,7 +636,7 @@ impl Execution {
                 }
             };
             return self.set(slave, variable, &value);
-        }
+        };
         let same = |h: &HeldVariable| h.slave == slave && h.variable.value_reference == vr;
         match held {
             Some(held) => {
@@ -850,8 +850,9 @@ impl Execution {
             let value = match &entry.held {
                 Held::Override(value) => value.clone(),
                 Held::Bias(bias) => {
-                    let base = match entry.link {
-                        Some(link) if !last_transfer[link].is_nan() => last_transfer[link],
+                    // Before the first transfer there is no connection value yet.
+                    let base = match last_transfer[entry.link] {
+                        transferred if !transferred.is_nan() => transferred,
                         _ => timed(timings, entry.slave, || slave.get(&entry.variable))?.as_f64(),
                     };
                     Value::Real(base + bias)
