@@ -552,10 +552,7 @@ impl Execution {
     }
 
     pub fn get(&mut self, probe: &Probe) -> Result<Value, ExecutionError> {
-        let slave = &mut self.slaves[probe.slave];
-        Ok(timed(&mut self.timings, probe.slave, || {
-            slave.get(&probe.variable)
-        })?)
+        self.get_variable(probe.slave, &probe.variable)
     }
 
     /// Real variables of one slave by value reference, in one call.
@@ -996,23 +993,26 @@ impl Manipulator for ScenarioManipulator {
     }
 }
 
-/// Records chosen variables at every communication point, in memory (one flat table, no
-/// allocation per point), written as fmpy's CSV.
-pub struct Recorder {
+/// Reads a list of probes: the Real ones of each slave in one `fmi2GetReal`, the others one
+/// by one.
+pub struct ProbeReader {
     probes: Vec<Probe>,
     batches: Vec<RealBatch>,
-    names: Vec<String>,
-    /// Row after row, `names.len()` values each.
+}
+
+/// Real variables of one slave read together, and the positions (in the probe list) they go
+/// to.
+struct RealBatch {
+    slave: usize,
+    vrs: Vec<u32>,
+    positions: Vec<usize>,
     values: Vec<f64>,
 }
 
-impl Recorder {
+impl ProbeReader {
     pub fn new(probes: Vec<Probe>) -> Self {
-        let mut names = vec!["time".to_string()];
-        names.extend(probes.iter().map(|p| p.label.clone()));
-        // The Real probes of each slave are read in one call.
         let mut batches: Vec<RealBatch> = Vec::new();
-        for (column, probe) in probes.iter().enumerate() {
+        for (position, probe) in probes.iter().enumerate() {
             if probe.variable.kind != ValueKind::Real {
                 continue;
             }
@@ -1022,19 +1022,59 @@ impl Recorder {
                     batches.push(RealBatch {
                         slave: probe.slave,
                         vrs: Vec::new(),
-                        columns: Vec::new(),
+                        positions: Vec::new(),
                         values: Vec::new(),
                     });
                     batches.last_mut().expect("just pushed")
                 }
             };
             batch.vrs.push(probe.variable.value_reference);
-            batch.columns.push(column + 1);
+            batch.positions.push(position);
             batch.values.push(0.0);
         }
+        ProbeReader { probes, batches }
+    }
+
+    pub fn probes(&self) -> &[Probe] {
+        &self.probes
+    }
+
+    /// The value of probe `k` into `row[k]` (Booleans as 0/1).
+    pub fn read(
+        &mut self,
+        execution: &mut Execution,
+        row: &mut [f64],
+    ) -> Result<(), ExecutionError> {
+        for batch in &mut self.batches {
+            execution.get_reals(batch.slave, &batch.vrs, &mut batch.values)?;
+            for (&position, &value) in batch.positions.iter().zip(&batch.values) {
+                row[position] = value;
+            }
+        }
+        for (position, probe) in self.probes.iter().enumerate() {
+            if probe.variable.kind != ValueKind::Real {
+                row[position] = execution.get(probe)?.as_f64();
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Records chosen variables at every communication point, in memory (one flat table, no
+/// allocation per point), written as fmpy's CSV.
+pub struct Recorder {
+    reader: ProbeReader,
+    names: Vec<String>,
+    /// Row after row, `names.len()` values each.
+    values: Vec<f64>,
+}
+
+impl Recorder {
+    pub fn new(probes: Vec<Probe>) -> Self {
+        let mut names = vec!["time".to_string()];
+        names.extend(probes.iter().map(|p| p.label.clone()));
         Recorder {
-            probes,
-            batches,
+            reader: ProbeReader::new(probes),
             names,
             values: Vec::new(),
         }
@@ -1078,45 +1118,14 @@ impl Observer for Recorder {
         }
         let start = self.values.len();
         self.values.resize(start + width, f64::NAN);
-        let read = self.read_into(start, time, execution);
+        self.values[start] = time;
+        let read = self.reader.read(execution, &mut self.values[start + 1..]);
         if read.is_err() {
             // A point that could not be read completely is not recorded.
             self.values.truncate(start);
         }
         read
     }
-}
-
-impl Recorder {
-    fn read_into(
-        &mut self,
-        start: usize,
-        time: f64,
-        execution: &mut Execution,
-    ) -> Result<(), ExecutionError> {
-        let row = &mut self.values[start..];
-        row[0] = time;
-        for batch in &mut self.batches {
-            execution.get_reals(batch.slave, &batch.vrs, &mut batch.values)?;
-            for (&column, &value) in batch.columns.iter().zip(&batch.values) {
-                row[column] = value;
-            }
-        }
-        for (column, probe) in self.probes.iter().enumerate() {
-            if probe.variable.kind != ValueKind::Real {
-                row[column + 1] = execution.get(probe)?.as_f64();
-            }
-        }
-        Ok(())
-    }
-}
-
-/// Real variables of one slave read together, and the columns they go to.
-struct RealBatch {
-    slave: usize,
-    vrs: Vec<u32>,
-    columns: Vec<usize>,
-    values: Vec<f64>,
 }
 
 /// How a run ended.

@@ -31,7 +31,7 @@
 //! cost more than a 300 s run. A run gives the same numbers on any thread and in any order.
 
 use crate::execution::{
-    self, Algorithm, Binding, Execution, ExecutionError, Probe, ScenarioManipulator,
+    self, Algorithm, Binding, Execution, ExecutionError, Probe, ProbeReader, ScenarioManipulator,
 };
 use crate::experiments::CLOSED_LOOP_VARIABLES;
 use crate::scenario::Scenario;
@@ -520,36 +520,10 @@ pub struct Row {
 /// takes them from a recorded series (degrees; from the first point after the start), without
 /// keeping a table of rows.
 struct LoopObserver {
-    /// (slave, value references, positions in [`CLOSED_LOOP_VARIABLES`]).
-    batches: Vec<(usize, Vec<u32>, Vec<usize>)>,
-    values: Vec<f64>,
+    /// The probes of [`CLOSED_LOOP_VARIABLES`], in that order.
+    reader: ProbeReader,
     samples: Vec<LoopSample>,
     points: usize,
-}
-
-impl LoopObserver {
-    fn new(probes: &[Probe], expected_points: usize) -> Self {
-        let mut batches: Vec<(usize, Vec<u32>, Vec<usize>)> = Vec::new();
-        for (position, probe) in probes.iter().enumerate() {
-            match batches.iter_mut().find(|b| b.0 == probe.slave) {
-                Some(batch) => {
-                    batch.1.push(probe.variable.value_reference);
-                    batch.2.push(position);
-                }
-                None => batches.push((
-                    probe.slave,
-                    vec![probe.variable.value_reference],
-                    vec![position],
-                )),
-            }
-        }
-        LoopObserver {
-            batches,
-            values: vec![0.0; 16],
-            samples: Vec::with_capacity(expected_points),
-            points: 0,
-        }
-    }
 }
 
 impl execution::Observer for LoopObserver {
@@ -560,15 +534,9 @@ impl execution::Observer for LoopObserver {
             return Ok(());
         }
         let mut row = [0.0; CLOSED_LOOP_VARIABLES.len()];
-        for (slave, vrs, positions) in &self.batches {
-            let values = &mut self.values[..vrs.len()];
-            execution.get_reals(*slave, vrs, values)?;
-            for (&position, &value) in positions.iter().zip(values.iter()) {
-                row[position] = value.to_degrees();
-            }
-        }
+        self.reader.read(execution, &mut row)?;
         // The order of CLOSED_LOOP_VARIABLES.
-        let [psi, psi_d, r, u, c, delta_c, delta, delta_hat, d] = row;
+        let [psi, psi_d, r, u, c, delta_c, delta, delta_hat, d] = row.map(f64::to_degrees);
         self.samples.push(LoopSample {
             t: time,
             psi,
@@ -691,7 +659,11 @@ impl<'a> Worker<'a> {
             None => None,
         };
         let points = (self.sweep.stop / self.sweep.step).ceil() as usize + 1;
-        let mut observer = LoopObserver::new(&self.probes, points);
+        let mut observer = LoopObserver {
+            reader: ProbeReader::new(self.probes.clone()),
+            samples: Vec::with_capacity(points),
+            points: 0,
+        };
         let outcome = execution::run(
             execution,
             self.sweep.stop,

@@ -855,41 +855,25 @@ impl<'a> Run<'a> {
                             component,
                             vr_ptr,
                             n,
-                            if null_values {
-                                std::ptr::null_mut()
-                            } else {
-                                reals.as_mut_ptr()
-                            },
+                            or_null(null_values, reals.as_mut_ptr()),
                         ),
                         ValueKind::Integer => b.fmi2GetInteger(
                             component,
                             vr_ptr,
                             n,
-                            if null_values {
-                                std::ptr::null_mut()
-                            } else {
-                                ints.as_mut_ptr()
-                            },
+                            or_null(null_values, ints.as_mut_ptr()),
                         ),
                         ValueKind::Boolean => b.fmi2GetBoolean(
                             component,
                             vr_ptr,
                             n,
-                            if null_values {
-                                std::ptr::null_mut()
-                            } else {
-                                ints.as_mut_ptr()
-                            },
+                            or_null(null_values, ints.as_mut_ptr()),
                         ),
                         ValueKind::String => b.fmi2GetString(
                             component,
                             vr_ptr,
                             n,
-                            if null_values {
-                                std::ptr::null_mut()
-                            } else {
-                                strings.as_mut_ptr()
-                            },
+                            or_null(null_values, strings.as_mut_ptr()),
                         ),
                     }
                 };
@@ -1064,15 +1048,7 @@ impl<'a> Run<'a> {
                 let mut size = 0usize;
                 // SAFETY: a pointer to our size, or NULL on purpose.
                 let status = unsafe {
-                    b.fmi2SerializedFMUstateSize(
-                        component,
-                        handle,
-                        if *null_size {
-                            std::ptr::null_mut()
-                        } else {
-                            &mut size
-                        },
-                    )
+                    b.fmi2SerializedFMUstateSize(component, handle, or_null(*null_size, &mut size))
                 };
                 (status, self.expect(LIVE, index.is_some() && !null_size))
             }
@@ -1156,43 +1132,11 @@ impl<'a> Run<'a> {
                 // SAFETY: pointers to our variables, or NULL on purpose.
                 let status = unsafe {
                     match function % 5 {
-                        0 => b.fmi2GetStatus(
-                            component,
-                            kind_c,
-                            if null {
-                                std::ptr::null_mut()
-                            } else {
-                                &mut status_value
-                            },
-                        ),
-                        1 => b.fmi2GetRealStatus(
-                            component,
-                            kind_c,
-                            if null {
-                                std::ptr::null_mut()
-                            } else {
-                                &mut real
-                            },
-                        ),
-                        2 => b.fmi2GetIntegerStatus(
-                            component,
-                            kind_c,
-                            if null { std::ptr::null_mut() } else { &mut int },
-                        ),
-                        3 => b.fmi2GetBooleanStatus(
-                            component,
-                            kind_c,
-                            if null { std::ptr::null_mut() } else { &mut int },
-                        ),
-                        _ => b.fmi2GetStringStatus(
-                            component,
-                            kind_c,
-                            if null {
-                                std::ptr::null_mut()
-                            } else {
-                                &mut string
-                            },
-                        ),
+                        0 => b.fmi2GetStatus(component, kind_c, or_null(null, &mut status_value)),
+                        1 => b.fmi2GetRealStatus(component, kind_c, or_null(null, &mut real)),
+                        2 => b.fmi2GetIntegerStatus(component, kind_c, or_null(null, &mut int)),
+                        3 => b.fmi2GetBooleanStatus(component, kind_c, or_null(null, &mut int)),
+                        _ => b.fmi2GetStringStatus(component, kind_c, or_null(null, &mut string)),
                     }
                 };
                 // A synchronous slave answers fmi2LastSuccessfulTime (Real) and fmi2Terminated
@@ -1383,6 +1327,11 @@ impl<'a> Run<'a> {
             }
         }
     }
+}
+
+/// `pointer`, or NULL when `null` (the argument the FMU must refuse).
+fn or_null<T>(null: bool, pointer: *mut T) -> *mut T {
+    if null { std::ptr::null_mut() } else { pointer }
 }
 
 /// Calls Model Exchange function `which` (any state: a Co-Simulation FMU refuses them all).
