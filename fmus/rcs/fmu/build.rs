@@ -1,6 +1,6 @@
 fn main() {
     if let Err(error) =
-        model_description::codegen::build_script("../../../model-descriptions/RcsController.xml")
+        model_description::codegen::build_script(model_description::contract("RcsController"))
     {
         panic!("{error}");
     }

@@ -1,6 +1,6 @@
 fn main() {
     if let Err(error) =
-        model_description::codegen::build_script("../../../model-descriptions/SteeringGear.xml")
+        model_description::codegen::build_script(model_description::contract("SteeringGear"))
     {
         panic!("{error}");
     }

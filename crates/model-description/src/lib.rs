@@ -16,7 +16,22 @@ mod types;
 
 pub use types::*;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// The file of the interface contract of the kit's FMU `model_identifier`:
+/// `model-descriptions/<model_identifier>.xml` at the root of the workspace. Build scripts,
+/// tests and benchmarks reach the contracts through this one path.
+pub fn contract(model_identifier: &str) -> PathBuf {
+    let crate_dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    // This crate lives in crates/model-description/ of the workspace.
+    let workspace = crate_dir
+        .parent()
+        .and_then(Path::parent)
+        .expect("the model-description crate sits two folders below the workspace root");
+    workspace
+        .join("model-descriptions")
+        .join(format!("{model_identifier}.xml"))
+}
 
 /// Why a model description could not be read.
 #[derive(Debug, thiserror::Error)]
