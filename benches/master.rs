@@ -4,11 +4,11 @@
 //!
 //! Run with `cargo xtask package && cargo bench --bench master` (it loads target/fmu/*.fmu).
 
+use cosim::execution::{self, Algorithm, Execution, Recorder, ScenarioManipulator};
+use cosim::scenario::Scenario;
+use cosim::ssp::SystemStructure;
 use criterion::{Criterion, criterion_group, criterion_main};
-use ship_cosim::execution::{self, Algorithm, Execution, Recorder, ScenarioManipulator};
 use ship_cosim::experiments::CLOSED_LOOP_VARIABLES;
-use ship_cosim::scenario::Scenario;
-use ship_cosim::ssp::SystemStructure;
 use std::path::Path;
 
 fn load(experiment: &str) -> (Execution, Vec<execution::Binding>) {

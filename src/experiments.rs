@@ -2,11 +2,11 @@
 //! `experiments/`, run with fixed-step co-simulation; results as CSV, the panels of the
 //! paper's figures as PNG and SVG, the metrics, and an HTML report of all runs.
 
-use crate::execution::{self, Execution, ExecutionError, Recorder, ScenarioManipulator};
 use crate::plot::{self, Panel, Series};
-use crate::results::TimeSeries;
-use crate::scenario::Scenario;
-use crate::ssp::SystemStructure;
+use cosim::execution::{self, Execution, ExecutionError, Recorder, ScenarioManipulator};
+use cosim::scenario::Scenario;
+use cosim::ssp::SystemStructure;
+use cosim::timeseries::TimeSeries;
 use rcs::{LoopSample, MetricOptions, Metrics};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

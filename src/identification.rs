@@ -12,8 +12,8 @@
 //! would.
 
 use crate::plot::{self, Panel, Series};
-use crate::results::TimeSeries;
 use anfis::{Anfis, TrainOptions, TrainResult, TrainingData};
+use cosim::timeseries::TimeSeries;
 use std::path::Path;
 use steering_gear::{Faults, SteeringGear, SteeringGearParams};
 
@@ -32,7 +32,7 @@ pub enum IdentificationError {
     #[error(transparent)]
     Anfis(#[from] anfis::AnfisError),
     #[error(transparent)]
-    Results(#[from] crate::results::ResultsError),
+    Results(#[from] cosim::timeseries::ResultsError),
     #[error(transparent)]
     Plot(#[from] crate::plot::PlotError),
     #[error("steering gear: {0}")]

@@ -1,10 +1,10 @@
 //! `ship-cosim`: the command line of the fault-tolerant ship steering co-simulation kit.
 
 use anyhow::{Context, Result};
-use clap::{Parser, Subcommand};
+use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
-use ship_cosim::identification::{self, DEFAULT_SEED, SAMPLE_TIME, TRAINING_SAMPLES};
-use std::path::PathBuf;
+use ship_cosim::cli::{AlgorithmChoice, AnfisCommand, Cli, Command, RunArgs};
+use ship_cosim::identification::{self, SAMPLE_TIME};
 
 /// Prints to stdout; a closed stdout (`ship-cosim ... | head`) is not an error worth a panic,
 /// which `println!` would make of it.
@@ -21,133 +21,8 @@ macro_rules! outln {
     };
 }
 
-#[derive(Parser)]
-#[command(version, about = "Fault-tolerant ship steering co-simulation kit")]
-struct Cli {
-    #[command(subcommand)]
-    command: Command,
-}
-
-#[derive(Subcommand)]
-enum Command {
-    /// Run a system (an SSP .ssd, .ssp or folder) with fixed-step co-simulation.
-    Run {
-        /// The system structure: SystemStructure.ssd, an .ssp archive or a folder holding one.
-        system: PathBuf,
-        /// A scenario file (OSP/libcosim format, JSON or YAML) with timed events.
-        #[arg(long)]
-        scenario: Option<PathBuf>,
-        /// Stop time, s (default: the system's default experiment, else the scenario's end).
-        #[arg(long)]
-        stop: Option<f64>,
-        /// Communication step, s.
-        #[arg(long, default_value_t = 0.1)]
-        step: f64,
-        /// The co-simulation algorithm.
-        #[arg(long, value_enum, default_value_t = AlgorithmChoice::GaussSeidel)]
-        algorithm: AlgorithmChoice,
-        /// Gauss-Seidel order as component names (default: from the connection graph).
-        #[arg(long, value_delimiter = ',')]
-        order: Vec<String>,
-        /// Results as CSV in fmpy's format.
-        #[arg(long, default_value = "out/run.csv")]
-        output: PathBuf,
-        /// Variables to record, as component.variable (default: every output).
-        #[arg(long, value_delimiter = ',')]
-        variables: Vec<String>,
-        /// Also plot the recorded variables (PNG or SVG by extension).
-        #[arg(long)]
-        plot: Option<PathBuf>,
-        /// Measure the time inside each FMU's calls and the master's own time per
-        /// communication step, and print them (reading the clock adds a little to the run).
-        #[arg(long)]
-        timing: bool,
-    },
-    /// Run the paper's experiments (Fig. 8, A1-1, B6-1, B6-2, B6-3) from experiments/: CSVs,
-    /// plots, metrics and an HTML report.
-    Experiments {
-        /// Folder with one sub-folder per experiment (SystemStructure.ssd, scenario.json).
-        #[arg(long, default_value = "experiments")]
-        dir: PathBuf,
-        /// Output folder.
-        #[arg(long, default_value = "out/experiments")]
-        out: PathBuf,
-        /// Communication step, s.
-        #[arg(long, default_value_t = 0.1)]
-        step: f64,
-    },
-    /// Run a grid of scenarios (fault factors and times, compensator settings, course
-    /// changes...) in parallel, each scored with the closed-loop metrics: one CSV and a heat map.
-    Sweep {
-        /// The sweep file (YAML or JSON): the system, the stop time and the axes.
-        spec: PathBuf,
-        /// Worker threads (default: one per core).
-        #[arg(long)]
-        jobs: Option<usize>,
-        /// Output folder for sweep.csv and the heat map.
-        #[arg(long, default_value = "out/sweep")]
-        out: PathBuf,
-        /// Heat map of this metric (default: the sweep file's, else command_total_variation_deg).
-        #[arg(long)]
-        metric: Option<String>,
-    },
-    /// Show an FMU's variables with units, or a system's components and connections.
-    Inspect {
-        /// An .fmu, or a system (.ssd, .ssp, folder).
-        path: PathBuf,
-    },
-    /// ANFIS identification of the healthy steering gear (paper Section 3).
-    #[command(subcommand)]
-    Anfis(AnfisCommand),
-}
-
-#[derive(Clone, Copy, Debug, clap::ValueEnum)]
-enum AlgorithmChoice {
-    /// All components step from the same point (libcosim's fixed-step algorithm).
-    Jacobi,
-    /// Components step in the order of the connection graph.
-    GaussSeidel,
-}
-
-#[derive(Subcommand)]
-enum AnfisCommand {
-    /// Generate the training signals by simulating the healthy steering-gear model.
-    Data {
-        /// Output CSV (time, u_deg, y_deg).
-        #[arg(long, default_value = "identification/training_data.csv")]
-        out: PathBuf,
-        /// Seed of the excitation.
-        #[arg(long, default_value_t = DEFAULT_SEED)]
-        seed: u64,
-        /// Number of samples (5921 give the paper's 5919 training pairs).
-        #[arg(long, default_value_t = TRAINING_SAMPLES)]
-        samples: usize,
-        /// Sample time, s.
-        #[arg(long, default_value_t = SAMPLE_TIME)]
-        ts: f64,
-    },
-    /// Train the identifier (hybrid learning) and write the FIS, the history and the figures.
-    Train {
-        /// Training signals written by `anfis data`.
-        #[arg(long, default_value = "identification/training_data.csv")]
-        data: PathBuf,
-        /// Number of epochs.
-        #[arg(long, default_value_t = 500)]
-        epochs: usize,
-        /// Folder for the trained FIS (JSON and MATLAB .fis) and the training history.
-        #[arg(long, default_value = "identification")]
-        out: PathBuf,
-        /// Folder for the figures (Figs. 3-6 of the paper).
-        #[arg(long, default_value = "out/identification")]
-        figures: PathBuf,
-        /// Also write the training time and errors as JSON here.
-        #[arg(long)]
-        report: Option<PathBuf>,
-    },
-}
-
 fn main() {
-    ship_cosim::slave::install_logger(true);
+    cosim::slave::install_logger(true);
     if let Err(error) = run(Cli::parse()) {
         eprintln!("ship-cosim: error: {error:#}");
         std::process::exit(1);
@@ -156,29 +31,7 @@ fn main() {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Run {
-            system,
-            scenario,
-            stop,
-            step,
-            algorithm,
-            order,
-            output,
-            variables,
-            plot,
-            timing,
-        } => run_system(&RunArgs {
-            system,
-            scenario,
-            stop,
-            step,
-            algorithm,
-            order,
-            output,
-            variables,
-            plot,
-            timing,
-        }),
+        Command::Run(args) => run_system(&args),
         Command::Inspect { path } => inspect(&path),
         Command::Sweep {
             spec,
@@ -221,23 +74,10 @@ fn run(cli: Cli) -> Result<()> {
     }
 }
 
-struct RunArgs {
-    system: PathBuf,
-    scenario: Option<PathBuf>,
-    stop: Option<f64>,
-    step: f64,
-    algorithm: AlgorithmChoice,
-    order: Vec<String>,
-    output: PathBuf,
-    variables: Vec<String>,
-    plot: Option<PathBuf>,
-    timing: bool,
-}
-
 fn run_system(args: &RunArgs) -> Result<()> {
-    use ship_cosim::execution::{self, Algorithm, Execution, Recorder, ScenarioManipulator};
-    let structure = ship_cosim::ssp::SystemStructure::from_path(&args.system)
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    use cosim::execution::{self, Algorithm, Execution, Recorder, ScenarioManipulator};
+    let structure =
+        cosim::ssp::SystemStructure::from_path(&args.system).map_err(|e| anyhow::anyhow!("{e}"))?;
     let (mut execution, parameters) = Execution::from_system(&structure, args.step)?;
     match args.algorithm {
         AlgorithmChoice::Jacobi => {
@@ -270,8 +110,8 @@ fn run_system(args: &RunArgs) -> Result<()> {
     }
     let mut manipulator = match &args.scenario {
         Some(path) => {
-            let scenario = ship_cosim::scenario::Scenario::from_path(path)
-                .map_err(|e| anyhow::anyhow!("{e}"))?;
+            let scenario =
+                cosim::scenario::Scenario::from_path(path).map_err(|e| anyhow::anyhow!("{e}"))?;
             let end = scenario.end;
             Some((ScenarioManipulator::new(scenario, &execution)?, end))
         }
@@ -363,7 +203,7 @@ fn run_system(args: &RunArgs) -> Result<()> {
 }
 
 /// Per communication step: the time inside each FMU's calls and the master's own time.
-fn timing_table(names: &[String], timings: &ship_cosim::execution::Timings) -> String {
+fn timing_table(names: &[String], timings: &cosim::execution::Timings) -> String {
     let steps = timings.steps.max(1) as f64;
     let total = timings.corrected_total().as_secs_f64().max(1e-12);
     let per_step = |d: std::time::Duration| d.as_secs_f64() / steps * 1e6;
@@ -431,7 +271,7 @@ fn sweep(
     );
     // The reasons of failed scenarios go to the CSV; printed, thousands of them would bury
     // the progress bar.
-    ship_cosim::slave::print_fmu_messages(false);
+    cosim::slave::print_fmu_messages(false);
     let started = std::time::Instant::now();
     let rows = sweep::run(&grid, threads, |done| bar.set_position(done as u64))?;
     let seconds = started.elapsed().as_secs_f64();
@@ -538,7 +378,7 @@ fn experiments(dir: &std::path::Path, out: &std::path::Path, step: f64) -> Resul
     Ok(())
 }
 
-fn plot_series(series: &ship_cosim::results::TimeSeries, path: &std::path::Path) -> Result<()> {
+fn plot_series(series: &cosim::timeseries::TimeSeries, path: &std::path::Path) -> Result<()> {
     use ship_cosim::plot::{Panel, Series};
     let time = series.time();
     let columns: Vec<(String, Vec<f64>)> = series.names[1..]
@@ -568,7 +408,7 @@ fn inspect(path: &std::path::Path) -> Result<()> {
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("fmu"));
     if is_fmu {
-        let fmu = ship_cosim::slave::Fmu::load(path)?;
+        let fmu = cosim::slave::Fmu::load(path)?;
         let description = fmu.description();
         outln!(
             "{} ({}), FMI {}, GUID {}",
@@ -612,14 +452,14 @@ fn inspect(path: &std::path::Path) -> Result<()> {
         return Ok(());
     }
     let structure =
-        ship_cosim::ssp::SystemStructure::from_path(path).map_err(|e| anyhow::anyhow!("{e}"))?;
+        cosim::ssp::SystemStructure::from_path(path).map_err(|e| anyhow::anyhow!("{e}"))?;
     structure.validate().map_err(|e| anyhow::anyhow!("{e}"))?;
     outln!(
         "system \"{}\" in {}",
         structure.system.name,
         structure.ssd_file.display()
     );
-    for (name, file) in ship_cosim::execution::component_files(&structure) {
+    for (name, file) in cosim::execution::component_files(&structure) {
         match file {
             Ok(file) => outln!("  component {name}: {}", file.display()),
             Err(message) => outln!("  component {name}: {message}"),
@@ -630,7 +470,7 @@ fn inspect(path: &std::path::Path) -> Result<()> {
             outln!("  {} -> {}", flow.from, flow.to);
         }
     }
-    let order = structure.execution_order();
+    let order = cosim::schedule::execution_order(&structure.system);
     outln!(
         "  Gauss-Seidel order: {}",
         order.names(&structure.system).join(", ")
@@ -689,7 +529,7 @@ fn train(
     let fis = out.join("steering_gear_anfis.fis");
     std::fs::write(&fis, result.fis.to_fis_text("steering_gear_anfis")?)
         .with_context(|| format!("writing {}", fis.display()))?;
-    let mut history = ship_cosim::results::TimeSeries::new(vec![
+    let mut history = cosim::timeseries::TimeSeries::new(vec![
         "epoch".into(),
         "rmse_deg".into(),
         "step_size".into(),

@@ -30,13 +30,13 @@
 //! resetting the FMUs (`fmi2Reset`) in between: loading (unzipping, `dlopen`) would otherwise
 //! cost more than a 300 s run. A run gives the same numbers on any thread and in any order.
 
-use crate::execution::{
+use crate::experiments::CLOSED_LOOP_VARIABLES;
+use cosim::execution::{
     self, Algorithm, Binding, Execution, ExecutionError, Probe, ProbeReader, ScenarioManipulator,
 };
-use crate::experiments::CLOSED_LOOP_VARIABLES;
-use crate::scenario::Scenario;
-use crate::slave::Value;
-use crate::ssp::SystemStructure;
+use cosim::scenario::Scenario;
+use cosim::slave::Value;
+use cosim::ssp::SystemStructure;
 use model_description::{Causality, ValueKind};
 use rcs::{LoopSample, MetricOptions, Metrics};
 use serde::Deserialize;

@@ -3,9 +3,9 @@
 
 mod common;
 
-use ship_cosim::execution::{self, Execution, Recorder, ScenarioManipulator};
-use ship_cosim::scenario::Action;
-use ship_cosim::ssp::Value;
+use cosim::execution::{self, Execution, Recorder, ScenarioManipulator};
+use cosim::scenario::Action;
+use cosim::ssp::Value;
 
 #[test]
 fn biases_add_to_the_value_once_and_releases_restore_it() {

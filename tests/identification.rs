@@ -2,8 +2,8 @@
 //! bounded (paper Section 3).
 
 use anfis::{Anfis, TrainOptions};
+use cosim::timeseries::TimeSeries;
 use ship_cosim::identification::{self, DEFAULT_SEED, SAMPLE_TIME, TRAINING_SAMPLES};
-use ship_cosim::results::TimeSeries;
 use std::path::Path;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");

@@ -5,7 +5,7 @@
 
 mod common;
 
-use ship_cosim::execution::{self, Execution, ExecutionError, Observer, Probe};
+use cosim::execution::{self, Execution, ExecutionError, Observer, Probe};
 
 const HOUR_STEPS: u64 = 36_000;
 

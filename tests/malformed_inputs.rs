@@ -8,11 +8,11 @@
 mod common;
 
 use common::{ROOT, packed_fmus_exist};
+use cosim::execution::{Execution, ScenarioManipulator};
+use cosim::scenario::{Format, Scenario};
+use cosim::ssp::SystemStructure;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
-use ship_cosim::execution::{Execution, ScenarioManipulator};
-use ship_cosim::scenario::{Format, Scenario};
-use ship_cosim::ssp::SystemStructure;
 use ship_cosim::sweep::Sweep;
 use std::cell::Cell;
 use std::panic::{AssertUnwindSafe, catch_unwind};

@@ -1,6 +1,6 @@
 //! The master's FMU layer loads the packed FMUs with the `fmi` crate and drives them.
 
-use ship_cosim::slave::{Fmu, SlaveError, Value};
+use cosim::slave::{Fmu, SlaveError, Value};
 use std::path::Path;
 
 fn packed(name: &str) -> std::path::PathBuf {

@@ -239,7 +239,7 @@ fn names_the_system_does_not_have_are_refused_before_anything_runs() {
 #[test]
 fn a_failing_scenario_is_reported_and_the_others_are_kept() {
     packed_fmus_exist();
-    ship_cosim::slave::install_logger(false);
+    cosim::slave::install_logger(false);
     let dir = scratch("failing");
     // f1 = -0.5 is below the gear's min of 0: that scenario fails at initialisation.
     let text = format!(

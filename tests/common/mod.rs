@@ -1,8 +1,8 @@
 //! Helpers shared by the master's integration tests (each test file uses some of them).
 #![allow(dead_code)]
 
-use ship_cosim::execution::{Binding, Execution};
-use ship_cosim::ssp::SystemStructure;
+use cosim::execution::{Binding, Execution};
+use cosim::ssp::SystemStructure;
 use std::path::{Path, PathBuf};
 
 pub const ROOT: &str = env!("CARGO_MANIFEST_DIR");

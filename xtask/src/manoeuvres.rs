@@ -4,10 +4,10 @@
 
 use crate::workspace_root;
 use anyhow::{Context, Result, bail};
+use cosim::timeseries::TimeSeries;
 use fmi2_harness::{Instance, Library, OK};
 use mariner::manoeuvres::{self, TrackPoint, TrialConfig, TrialError, Vessel};
 use ship_cosim::plot::{self, Panel, Series};
-use ship_cosim::results::TimeSeries;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 

@@ -7,8 +7,8 @@
 
 use crate::workspace_root;
 use anyhow::{Context, Result, bail};
+use cosim::timeseries::TimeSeries;
 use ship_cosim::plot::{self, Panel, Series};
-use ship_cosim::results::TimeSeries;
 use std::path::{Path, PathBuf};
 
 /// The layered-standard manifest of the reference results.

@@ -424,7 +424,7 @@ impl Execution {
                 parameters.push((index, variable.clone(), value));
             }
         }
-        let order = structure.execution_order().components;
+        let order = crate::schedule::execution_order(&structure.system).components;
         let start = structure.default_experiment.map_or(0.0, |e| e.start_time);
         let stop = structure.default_experiment.and_then(|e| e.stop_time);
         Ok((
@@ -1095,15 +1095,15 @@ impl Recorder {
     }
 
     /// The recording as a time series.
-    pub fn series(&self) -> crate::results::TimeSeries {
-        let mut series = crate::results::TimeSeries::new(self.names.clone());
+    pub fn series(&self) -> crate::timeseries::TimeSeries {
+        let mut series = crate::timeseries::TimeSeries::new(self.names.clone());
         series.rows = self.rows().map(<[f64]>::to_vec).collect();
         series
     }
 
     /// Writes the recording as fmpy's CSV.
-    pub fn write(&self, path: &std::path::Path) -> Result<(), crate::results::ResultsError> {
-        crate::results::write_rows(path, &self.names, self.rows())
+    pub fn write(&self, path: &std::path::Path) -> Result<(), crate::timeseries::ResultsError> {
+        crate::timeseries::write_rows(path, &self.names, self.rows())
     }
 }
 

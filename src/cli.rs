@@ -1,0 +1,135 @@
+//! The command line of `ship-cosim`, as clap reads it. It lives in the library so that tests
+//! can parse the commands the documentation quotes without running them.
+
+use crate::identification::{DEFAULT_SEED, SAMPLE_TIME, TRAINING_SAMPLES};
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(version, about = "Fault-tolerant ship steering co-simulation kit")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// Run a system (an SSP .ssd, .ssp or folder) with fixed-step co-simulation.
+    Run(RunArgs),
+    /// Run the paper's experiments (Fig. 8, A1-1, B6-1, B6-2, B6-3) from experiments/: CSVs,
+    /// plots, metrics and an HTML report.
+    Experiments {
+        /// Folder with one sub-folder per experiment (SystemStructure.ssd, scenario.json).
+        #[arg(long, default_value = "experiments")]
+        dir: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "out/experiments")]
+        out: PathBuf,
+        /// Communication step, s.
+        #[arg(long, default_value_t = 0.1)]
+        step: f64,
+    },
+    /// Run a grid of scenarios (fault factors and times, compensator settings, course
+    /// changes...) in parallel, each scored with the closed-loop metrics: one CSV and a heat map.
+    Sweep {
+        /// The sweep file (YAML or JSON): the system, the stop time and the axes.
+        spec: PathBuf,
+        /// Worker threads (default: one per core).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Output folder for sweep.csv and the heat map.
+        #[arg(long, default_value = "out/sweep")]
+        out: PathBuf,
+        /// Heat map of this metric (default: the sweep file's, else command_total_variation_deg).
+        #[arg(long)]
+        metric: Option<String>,
+    },
+    /// Show an FMU's variables with units, or a system's components and connections.
+    Inspect {
+        /// An .fmu, or a system (.ssd, .ssp, folder).
+        path: PathBuf,
+    },
+    /// ANFIS identification of the healthy steering gear (paper Section 3).
+    #[command(subcommand)]
+    Anfis(AnfisCommand),
+}
+
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum AlgorithmChoice {
+    /// All components step from the same point (libcosim's fixed-step algorithm).
+    Jacobi,
+    /// Components step in the order of the connection graph.
+    GaussSeidel,
+}
+
+#[derive(Subcommand)]
+pub enum AnfisCommand {
+    /// Generate the training signals by simulating the healthy steering-gear model.
+    Data {
+        /// Output CSV (time, u_deg, y_deg).
+        #[arg(long, default_value = "identification/training_data.csv")]
+        out: PathBuf,
+        /// Seed of the excitation.
+        #[arg(long, default_value_t = DEFAULT_SEED)]
+        seed: u64,
+        /// Number of samples (5921 give the paper's 5919 training pairs).
+        #[arg(long, default_value_t = TRAINING_SAMPLES)]
+        samples: usize,
+        /// Sample time, s.
+        #[arg(long, default_value_t = SAMPLE_TIME)]
+        ts: f64,
+    },
+    /// Train the identifier (hybrid learning) and write the FIS, the history and the figures.
+    Train {
+        /// Training signals written by `anfis data`.
+        #[arg(long, default_value = "identification/training_data.csv")]
+        data: PathBuf,
+        /// Number of epochs.
+        #[arg(long, default_value_t = 500)]
+        epochs: usize,
+        /// Folder for the trained FIS (JSON and MATLAB .fis) and the training history.
+        #[arg(long, default_value = "identification")]
+        out: PathBuf,
+        /// Folder for the figures (Figs. 3-6 of the paper).
+        #[arg(long, default_value = "out/identification")]
+        figures: PathBuf,
+        /// Also write the training time and errors as JSON here.
+        #[arg(long)]
+        report: Option<PathBuf>,
+    },
+}
+
+/// The options of `ship-cosim run`.
+#[derive(Args, Debug, Clone)]
+pub struct RunArgs {
+    /// The system structure: SystemStructure.ssd, an .ssp archive or a folder holding one.
+    pub system: PathBuf,
+    /// A scenario file (OSP/libcosim format, JSON or YAML) with timed events.
+    #[arg(long)]
+    pub scenario: Option<PathBuf>,
+    /// Stop time, s (default: the system's default experiment, else the scenario's end).
+    #[arg(long)]
+    pub stop: Option<f64>,
+    /// Communication step, s.
+    #[arg(long, default_value_t = 0.1)]
+    pub step: f64,
+    /// The co-simulation algorithm.
+    #[arg(long, value_enum, default_value_t = AlgorithmChoice::GaussSeidel)]
+    pub algorithm: AlgorithmChoice,
+    /// Gauss-Seidel order as component names (default: from the connection graph).
+    #[arg(long, value_delimiter = ',')]
+    pub order: Vec<String>,
+    /// Results as CSV in fmpy's format.
+    #[arg(long, default_value = "out/run.csv")]
+    pub output: PathBuf,
+    /// Variables to record, as component.variable (default: every output).
+    #[arg(long, value_delimiter = ',')]
+    pub variables: Vec<String>,
+    /// Also plot the recorded variables (PNG or SVG by extension).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Measure the time inside each FMU's calls and the master's own time per
+    /// communication step, and print them (reading the clock adds a little to the run).
+    #[arg(long)]
+    pub timing: bool,
+}
