@@ -4,7 +4,7 @@
 //!
 //! Run with `cargo xtask package && cargo bench --bench master` (it loads target/fmu/*.fmu).
 
-use cosim::execution::{self, Algorithm, Execution, Recorder, ScenarioManipulator};
+use cosim::execution::{self, Algorithm, Execution, Recorder, ScenarioEvents};
 use cosim::scenario::Scenario;
 use cosim::ssp::SystemStructure;
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -60,7 +60,7 @@ fn b6_2_run(c: &mut Criterion) {
                 execution.set_stop_time(Some(300.0));
                 execution.initialize(&parameters).expect("initialises");
                 let mut manipulator =
-                    ScenarioManipulator::new(scenario.clone(), &execution).expect("fits");
+                    ScenarioEvents::new(scenario.clone(), &execution).expect("fits");
                 let mut recorder = Recorder::new(probes.clone());
                 let outcome = execution::run(
                     &mut execution,

@@ -3,10 +3,9 @@
 //! paper's figures as PNG and SVG, the metrics, and an HTML report of all runs.
 
 use crate::plot::{self, Panel, Series};
-use cosim::execution::{self, Execution, ExecutionError, Recorder, ScenarioManipulator};
-use cosim::scenario::Scenario;
-use cosim::ssp::SystemStructure;
-use cosim::timeseries::TimeSeries;
+use cosim::Simulation;
+use cosim::execution::{Algorithm, ExecutionError};
+use cosim::timeseries::{ResultsError, TimeSeries};
 use rcs::{LoopSample, MetricOptions, Metrics};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -73,58 +72,33 @@ pub struct Outcome {
     pub seconds: f64,
 }
 
-/// Runs an SSP system with an optional scenario and records `variables` (all outputs if
-/// empty). A failure mid-run returns the results up to it together with the error.
+/// Runs an SSP system with an optional scenario and records `variables`, through the engine's
+/// builder. A failure mid-run returns the results up to it together with the error.
 pub fn run_system(
     system: &Path,
     scenario: Option<&Path>,
     step: f64,
-    algorithm: Option<execution::Algorithm>,
+    algorithm: Option<Algorithm>,
     variables: &[&str],
     stop: Option<f64>,
 ) -> Result<(TimeSeries, Option<ExecutionError>), ExecutionError> {
-    let structure =
-        SystemStructure::from_path(system).map_err(|e| ExecutionError::Invalid(e.to_string()))?;
-    let (mut execution, parameters) = Execution::from_system(&structure, step)?;
+    let mut simulation = Simulation::load(system)?.step(step)?.record(variables)?;
     if let Some(algorithm) = algorithm {
-        execution.set_algorithm(algorithm);
+        simulation = simulation.algorithm(algorithm);
     }
-    let mut manipulator = match scenario {
-        Some(path) => {
-            let scenario =
-                Scenario::from_path(path).map_err(|e| ExecutionError::Scenario(e.to_string()))?;
-            Some(ScenarioManipulator::new(scenario, &execution)?)
-        }
-        None => None,
-    };
-    let stop = stop
-        .or(execution.stop_time())
-        .ok_or_else(|| ExecutionError::Invalid(format!("{}: no stop time", system.display())))?;
-    let probes = variables
-        .iter()
-        .map(|v| execution.probe(v))
-        .collect::<Result<Vec<_>, _>>()?;
-    execution.initialize(&parameters)?;
-    let mut recorder = Recorder::new(probes);
-    let outcome = execution::run(
-        &mut execution,
-        stop,
-        manipulator
-            .as_mut()
-            .map(|m| m as &mut dyn execution::Manipulator),
-        &mut [&mut recorder],
-        |_| {},
-    );
-    Ok((recorder.series(), outcome.failure))
+    if let Some(path) = scenario {
+        simulation = simulation.scenario(path)?;
+    }
+    if let Some(stop) = stop {
+        simulation = simulation.stop(stop);
+    }
+    let run = simulation.run(&mut [])?;
+    Ok((run.recording, run.failure))
 }
 
 /// The closed-loop metrics of a recorded run (the definitions of [`rcs::Metrics`]).
-pub fn metrics(series: &TimeSeries, course_change_deg: f64) -> Result<Metrics, ExecutionError> {
-    let column = |name: &str| {
-        series
-            .column(name)
-            .ok_or_else(|| ExecutionError::Invalid(format!("the results have no column {name}")))
-    };
+pub fn metrics(series: &TimeSeries, course_change_deg: f64) -> Result<Metrics, ResultsError> {
+    let column = |name: &str| series.require(name, "the results");
     let deg =
         |name: &str| column(name).map(|v| v.into_iter().map(f64::to_degrees).collect::<Vec<_>>());
     let (psi, psi_d, r, u, c, delta_c, delta, delta_hat, d) = (

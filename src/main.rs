@@ -75,128 +75,86 @@ fn run(cli: Cli) -> Result<()> {
 }
 
 fn run_system(args: &RunArgs) -> Result<()> {
-    use cosim::execution::{self, Algorithm, Execution, Recorder, ScenarioManipulator};
-    let structure =
-        cosim::ssp::SystemStructure::from_path(&args.system).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let (mut execution, parameters) = Execution::from_system(&structure, args.step)?;
-    match args.algorithm {
+    use cosim::execution::{Algorithm, Execution, ExecutionError, Observer};
+    let mut simulation = cosim::Simulation::load(&args.system)?.step(args.step)?;
+    simulation = match args.algorithm {
         AlgorithmChoice::Jacobi => {
             anyhow::ensure!(
                 args.order.is_empty(),
                 "--order applies to the Gauss-Seidel algorithm only"
             );
-            execution.set_algorithm(Algorithm::Jacobi);
+            simulation.algorithm(Algorithm::Jacobi)
         }
         AlgorithmChoice::GaussSeidel if !args.order.is_empty() => {
-            let mut order = Vec::new();
-            for name in &args.order {
-                let index = execution.slave_index(name).with_context(|| {
-                    format!(
-                        "--order: no component named \"{name}\" (the system has {})",
-                        execution.slave_names().join(", ")
-                    )
-                })?;
-                anyhow::ensure!(!order.contains(&index), "--order names \"{name}\" twice");
-                order.push(index);
-            }
-            anyhow::ensure!(
-                order.len() == execution.slave_names().len(),
-                "--order must name every component once: {}",
-                execution.slave_names().join(", ")
-            );
-            execution.set_algorithm(Algorithm::GaussSeidel(order));
+            simulation.gauss_seidel_order(&args.order)?
         }
-        AlgorithmChoice::GaussSeidel => {}
-    }
-    let mut manipulator = match &args.scenario {
-        Some(path) => {
-            let scenario =
-                cosim::scenario::Scenario::from_path(path).map_err(|e| anyhow::anyhow!("{e}"))?;
-            let end = scenario.end;
-            Some((ScenarioManipulator::new(scenario, &execution)?, end))
-        }
-        None => None,
+        AlgorithmChoice::GaussSeidel => simulation,
     };
-    let stop = args
-        .stop
-        .or(execution.stop_time())
-        .or(manipulator.as_ref().and_then(|(_, end)| *end))
-        .context("no stop time: give --stop, or a DefaultExperiment stopTime, or a scenario end")?;
-    anyhow::ensure!(
-        stop.is_finite() && stop > execution.start_time(),
-        "the stop time {stop} s must be after the start time"
-    );
-    // The FMUs are told the stop time of this run, not the SSD's default experiment.
-    execution.set_stop_time(Some(stop));
-    let probes = if args.variables.is_empty() {
-        let mut probes = Vec::new();
-        for name in execution.slave_names() {
-            for variable in execution.output_names(name).unwrap_or_default() {
-                probes.push(execution.probe(&format!("{name}.{variable}"))?);
-            }
-        }
-        probes
+    if let Some(path) = &args.scenario {
+        simulation = simulation.scenario(path)?;
+    }
+    if let Some(stop) = args.stop {
+        simulation = simulation.stop(stop);
+    }
+    simulation = if args.variables.is_empty() {
+        simulation.record_outputs()?
     } else {
-        args.variables
-            .iter()
-            .map(|v| execution.probe(v))
-            .collect::<Result<Vec<_>, _>>()?
+        simulation.record(&args.variables)?
     };
-    execution.initialize(&parameters)?;
-    if args.timing {
-        execution.measure_time();
-    }
-    let mut recorder = Recorder::new(probes);
-    let bar = ProgressBar::new(((stop - execution.start_time()) / args.step).ceil() as u64);
-    let started = std::time::Instant::now();
+    simulation = simulation.measure_time(args.timing);
+    let stop = simulation
+        .stop_time()
+        .context("no stop time: give --stop, or a DefaultExperiment stopTime, or a scenario end")?;
+    let start = simulation.execution().start_time();
+    let bar = ProgressBar::new(((stop - start) / args.step).ceil() as u64);
     bar.set_style(
         ProgressStyle::with_template("running [{bar:40}] {msg}")
             .expect("a valid template")
             .progress_chars("=> "),
     );
-    let outcome = {
-        let manipulator = manipulator
-            .as_mut()
-            .map(|(m, _)| m as &mut dyn execution::Manipulator);
-        execution::run(&mut execution, stop, manipulator, &mut [&mut recorder], {
-            let (bar, mut steps) = (&bar, 0_u64);
-            move |t| {
-                // Every step would cost a clock read in the bar: update it now and then.
-                steps += 1;
-                if steps % 1000 == 0 {
-                    bar.set_position(steps);
-                    bar.set_message(format!("t = {t:.1} s"));
-                }
+    /// Moves the bar now and then: every step would cost a clock read in the bar.
+    struct Progress<'a>(&'a ProgressBar, u64);
+    impl Observer for Progress<'_> {
+        fn observe(&mut self, time: f64, _: &mut Execution) -> Result<(), ExecutionError> {
+            self.1 += 1;
+            if self.1 % 1000 == 0 {
+                self.0.set_position(self.1);
+                self.0.set_message(format!("t = {time:.1} s"));
             }
-        })
-    };
+            Ok(())
+        }
+    }
+    let run = simulation.run(&mut [&mut Progress(&bar, 0)])?;
     bar.finish_and_clear();
-    let elapsed = started.elapsed().as_secs_f64();
-    if let Some(timings) = execution.timings() {
-        out!("{}", timing_table(execution.slave_names(), timings));
+    if let Some(timings) = &run.timings {
+        out!(
+            "{}",
+            timing_table(simulation.execution().slave_names(), timings)
+        );
     }
     create_parent(&args.output)?;
-    recorder
+    run.recording
         .write(&args.output)
         .with_context(|| format!("writing {}", args.output.display()))?;
     if let Some(plot) = &args.plot {
-        plot_series(&recorder.series(), plot)?;
+        plot_series(&run.recording, plot)?;
     }
-    match outcome.failure {
+    match run.failure {
         None => {
-            let simulated = outcome.end_time - execution.start_time();
+            let simulated = run.end_time - start;
             outln!(
-                "ran {} steps to t = {} s in {elapsed:.4} s (real-time factor {:.0}); results in {}",
-                outcome.steps,
-                outcome.end_time,
-                simulated / elapsed.max(1e-9),
+                "ran {} steps to t = {} s in {:.4} s (real-time factor {:.0}); results in {}",
+                run.steps,
+                run.end_time,
+                run.seconds,
+                simulated / run.seconds.max(1e-9),
                 args.output.display()
             );
             Ok(())
         }
         Some(failure) => Err(anyhow::anyhow!(
             "{failure}; the results up to t = {} s are in {}",
-            outcome.end_time,
+            run.end_time,
             args.output.display()
         )),
     }
@@ -296,7 +254,12 @@ fn sweep(
         csv.display()
     );
     if let Some(first) = failed.first() {
-        let error = first.outcome.as_ref().err().cloned().unwrap_or_default();
+        let error = first
+            .outcome
+            .as_ref()
+            .err()
+            .map(ToString::to_string)
+            .unwrap_or_default();
         anyhow::bail!(
             "{} of {count} scenarios failed (the first, scenario {}: {error}); the others are in {}",
             failed.len(),

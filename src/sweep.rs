@@ -31,12 +31,9 @@
 //! cost more than a 300 s run. A run gives the same numbers on any thread and in any order.
 
 use crate::experiments::CLOSED_LOOP_VARIABLES;
-use cosim::execution::{
-    self, Algorithm, Binding, Execution, ExecutionError, Probe, ProbeReader, ScenarioManipulator,
-};
-use cosim::scenario::Scenario;
+use cosim::Simulation;
+use cosim::execution::{self, Algorithm, Binding, Execution, ExecutionError, Probe, ProbeReader};
 use cosim::slave::Value;
-use cosim::ssp::SystemStructure;
 use model_description::{Causality, ValueKind};
 use rcs::{LoopSample, MetricOptions, Metrics};
 use serde::Deserialize;
@@ -61,7 +58,7 @@ pub enum SweepError {
     #[error("{path}: {source}")]
     Execution {
         path: String,
-        source: ExecutionError,
+        source: Box<ExecutionError>,
     },
     #[error("cannot start {threads} worker threads: {message}")]
     Pool { threads: usize, message: String },
@@ -456,13 +453,13 @@ struct Resolved {
     levels: Vec<Vec<Vec<Binding>>>,
 }
 
-fn resolve(sweep: &Sweep, execution: &Execution) -> Result<Resolved, SweepError> {
+fn resolve(sweep: &Sweep, simulation: &Simulation) -> Result<Resolved, SweepError> {
     let one = |path: &str, value: &Scalar, context: &str| -> Result<Binding, SweepError> {
         let fail = |message: String| sweep.error(format!("{context}: {message}"));
         let (component, name) = path
             .split_once('.')
             .ok_or_else(|| fail(format!("\"{path}\" is not of the form component.variable")))?;
-        let probe = execution
+        let probe = simulation
             .probe(path)
             .map_err(|e| fail(format!("\"{component}\": {e}")))?;
         let variable = probe.variable;
@@ -479,7 +476,11 @@ fn resolve(sweep: &Sweep, execution: &Execution) -> Result<Resolved, SweepError>
                 variable.kind
             ))
         })?;
-        Ok((probe.slave, variable, value))
+        Ok(Binding {
+            slave: probe.slave,
+            variable,
+            value,
+        })
     };
     let fixed = sweep
         .fixed
@@ -505,15 +506,34 @@ fn resolve(sweep: &Sweep, execution: &Execution) -> Result<Resolved, SweepError>
 }
 
 /// The outcome of one scenario.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct Row {
     pub index: usize,
     /// The level of each axis.
     pub levels: Vec<usize>,
     /// The metrics, or why the run failed (with the time).
-    pub outcome: Result<Metrics, String>,
+    pub outcome: Result<Metrics, RunError>,
     /// Wall time of the run on its thread, s.
     pub seconds: f64,
+}
+
+/// Why one scenario of a sweep has no metrics.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Execution(Box<ExecutionError>),
+    #[error("{0}; loading the system anew failed too: {1}")]
+    Reload(Box<ExecutionError>, Box<SweepError>),
+    #[error("the run has no point after the start")]
+    NoPoints,
+    #[error("not run: no worker could load the system")]
+    NotRun,
+}
+
+impl From<ExecutionError> for RunError {
+    fn from(error: ExecutionError) -> Self {
+        RunError::Execution(Box::new(error))
+    }
 }
 
 /// Collects the closed-loop samples of a run for [`Metrics::of`] as [`experiments::metrics`]
@@ -558,53 +578,47 @@ impl execution::Observer for LoopObserver {
 struct Worker<'a> {
     sweep: &'a Sweep,
     resolved: &'a Resolved,
-    scenario: Option<Scenario>,
-    execution: Execution,
-    base: Vec<Binding>,
+    simulation: Simulation,
     probes: Vec<Probe>,
     used: bool,
 }
 
-fn load(sweep: &Sweep) -> Result<(Execution, Vec<Binding>, Vec<Probe>), SweepError> {
-    let system = sweep.system.display().to_string();
+/// The sweep's system with its algorithm, step, stop time and scenario, and the probes of the
+/// closed-loop variables.
+fn load(sweep: &Sweep) -> Result<(Simulation, Vec<Probe>), SweepError> {
     let execution_error = |source: ExecutionError| SweepError::Execution {
         path: sweep.path.display().to_string(),
-        source,
+        source: Box::new(source),
     };
-    let structure = SystemStructure::from_path(&sweep.system).map_err(|e| SweepError::Invalid {
-        path: sweep.path.display().to_string(),
-        message: format!("system {system}: {e}"),
-    })?;
-    let (mut execution, base) =
-        Execution::from_system(&structure, sweep.step).map_err(execution_error)?;
+    let mut simulation = Simulation::load(&sweep.system)
+        .and_then(|s| s.step(sweep.step))
+        .map_err(execution_error)?
+        .stop(sweep.stop);
     if let Some(algorithm) = &sweep.algorithm {
-        execution.set_algorithm(algorithm.clone());
+        simulation = simulation.algorithm(algorithm.clone());
+    }
+    if let Some(path) = &sweep.scenario {
+        simulation = simulation.scenario(path).map_err(execution_error)?;
     }
     let mut probes = Vec::new();
     for variable in CLOSED_LOOP_VARIABLES {
-        probes.push(execution.probe(variable).map_err(|e| {
+        probes.push(simulation.probe(variable).map_err(|e| {
             sweep.error(format!(
                 "the sweep scores the closed loop and records {}: {e}",
                 CLOSED_LOOP_VARIABLES.join(", ")
             ))
         })?);
     }
-    Ok((execution, base, probes))
+    Ok((simulation, probes))
 }
 
 impl<'a> Worker<'a> {
-    fn new(
-        sweep: &'a Sweep,
-        resolved: &'a Resolved,
-        scenario: Option<Scenario>,
-    ) -> Result<Self, SweepError> {
-        let (execution, base, probes) = load(sweep)?;
+    fn new(sweep: &'a Sweep, resolved: &'a Resolved) -> Result<Self, SweepError> {
+        let (simulation, probes) = load(sweep)?;
         Ok(Worker {
             sweep,
             resolved,
-            scenario,
-            execution,
-            base,
+            simulation,
             probes,
             used: false,
         })
@@ -622,66 +636,40 @@ impl<'a> Worker<'a> {
         }
     }
 
-    fn run_levels(&mut self, levels: &[usize]) -> Result<Metrics, String> {
+    fn run_levels(&mut self, levels: &[usize]) -> Result<Metrics, RunError> {
         if self.used {
-            if let Err(e) = self.execution.reset() {
+            if let Err(error) = self.simulation.reset() {
                 // An FMU that cannot reset (one that failed fatally, say) is loaded anew.
-                let (execution, _, _) = load(self.sweep).map_err(|l| format!("{e}; {l}"))?;
-                self.execution = execution;
+                let (simulation, _) =
+                    load(self.sweep).map_err(|l| RunError::Reload(Box::new(error), Box::new(l)))?;
+                self.simulation = simulation;
             }
         }
         self.used = true;
-        let mut parameters = self.base.clone();
+        self.simulation.clear_start_values();
         let chosen = levels
             .iter()
             .enumerate()
             .flat_map(|(axis, &level)| &self.resolved.levels[axis][level]);
-        for (slave, variable, value) in self.resolved.fixed.iter().chain(chosen) {
-            let same = |b: &Binding| {
-                b.0 == *slave
-                    && b.1.value_reference == variable.value_reference
-                    && b.1.kind == variable.kind
-            };
-            match parameters.iter_mut().find(|b| same(b)) {
-                Some(existing) => existing.2 = value.clone(),
-                None => parameters.push((*slave, variable.clone(), value.clone())),
-            }
+        for binding in self.resolved.fixed.iter().chain(chosen) {
+            self.simulation.set_start_value(binding.clone());
         }
-        let execution = &mut self.execution;
-        execution.set_stop_time(Some(self.sweep.stop));
-        execution
-            .initialize(&parameters)
-            .map_err(|e| e.to_string())?;
-        let mut manipulator = match &self.scenario {
-            Some(scenario) => Some(
-                ScenarioManipulator::new(scenario.clone(), execution).map_err(|e| e.to_string())?,
-            ),
-            None => None,
-        };
         let points = (self.sweep.stop / self.sweep.step).ceil() as usize + 1;
         let mut observer = LoopObserver {
             reader: ProbeReader::new(self.probes.clone()),
             samples: Vec::with_capacity(points),
             points: 0,
         };
-        let outcome = execution::run(
-            execution,
-            self.sweep.stop,
-            manipulator
-                .as_mut()
-                .map(|m| m as &mut dyn execution::Manipulator),
-            &mut [&mut observer],
-            |_| {},
-        );
-        if let Some(failure) = outcome.failure {
-            return Err(failure.to_string());
+        let run = self.simulation.run(&mut [&mut observer])?;
+        if let Some(failure) = run.failure {
+            return Err(failure.into());
         }
         // The course change is the set point the controller got at its first sample.
         let course_change_deg = observer
             .samples
             .first()
             .map(|s| s.psi_d)
-            .ok_or("the run has no point after the start")?;
+            .ok_or(RunError::NoPoints)?;
         Ok(Metrics::of(
             &observer.samples,
             course_change_deg,
@@ -698,25 +686,11 @@ pub fn run(
     threads: usize,
     progress: impl Fn(usize) + Sync,
 ) -> Result<Vec<Row>, SweepError> {
-    // Load once here, so that a system or name error is reported before any thread starts.
-    let scenario = match &sweep.scenario {
-        Some(path) => Some(Scenario::from_path(path).map_err(|e| SweepError::Invalid {
-            path: sweep.path.display().to_string(),
-            message: e.to_string(),
-        })?),
-        None => None,
-    };
+    // Load once here, so that a system, scenario or name error is reported before any thread
+    // starts.
     let resolved = {
-        let (execution, _, _) = load(sweep)?;
-        if let Some(scenario) = &scenario {
-            ScenarioManipulator::new(scenario.clone(), &execution).map_err(|source| {
-                SweepError::Execution {
-                    path: sweep.path.display().to_string(),
-                    source,
-                }
-            })?;
-        }
-        resolve(sweep, &execution)?
+        let (simulation, _) = load(sweep)?;
+        resolve(sweep, &simulation)?
     };
     let threads = threads.max(1);
     let pool = rayon::ThreadPoolBuilder::new()
@@ -730,10 +704,10 @@ pub fn run(
     let count = sweep.len();
     let next = AtomicUsize::new(0);
     let finished = AtomicUsize::new(0);
-    let rows: Mutex<Vec<Option<Row>>> = Mutex::new(vec![None; count]);
+    let rows: Mutex<Vec<Option<Row>>> = Mutex::new((0..count).map(|_| None).collect());
     let load_failure: Mutex<Option<SweepError>> = Mutex::new(None);
     pool.broadcast(|_| {
-        let mut worker = match Worker::new(sweep, &resolved, scenario.clone()) {
+        let mut worker = match Worker::new(sweep, &resolved) {
             Ok(worker) => worker,
             Err(error) => {
                 *load_failure.lock().unwrap_or_else(|p| p.into_inner()) = Some(error);
@@ -764,7 +738,7 @@ pub fn run(
             row.unwrap_or_else(|| Row {
                 index,
                 levels: sweep.levels_of(index),
-                outcome: Err("not run: no worker could load the system".into()),
+                outcome: Err(RunError::NotRun),
                 seconds: 0.0,
             })
         })
@@ -801,7 +775,7 @@ pub fn write_csv(sweep: &Sweep, rows: &[Row], path: &Path) -> Result<(), SweepEr
             Err(error) => {
                 record.extend(METRICS.iter().map(|_| String::new()));
                 record.push(format!("{:.6}", row.seconds));
-                record.push(error.clone());
+                record.push(error.to_string());
             }
         }
         writer

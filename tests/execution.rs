@@ -3,7 +3,7 @@
 
 mod common;
 
-use cosim::execution::{self, Execution, Recorder, ScenarioManipulator};
+use cosim::execution::{self, Execution, Recorder, ScenarioEvents, TimedEvent};
 use cosim::scenario::Action;
 use cosim::ssp::Value;
 
@@ -18,10 +18,13 @@ fn biases_add_to_the_value_once_and_releases_restore_it() {
         probe(&execution, "gear.delta_c"),
         probe(&execution, "rcs.delta_c"),
     );
-    let event = |time: f64, p: &execution::Probe, action: Action| {
-        (time, p.slave, p.variable.clone(), action)
+    let event = |time: f64, p: &execution::Probe, action: Action| TimedEvent {
+        time,
+        slave: p.slave,
+        variable: p.variable.clone(),
+        action,
     };
-    let mut manipulator = ScenarioManipulator::from_events(vec![
+    let mut manipulator = ScenarioEvents::from_events(vec![
         // psi_d: unconnected (a bound start value); ship.delta: fed by gear.delta.
         event(1.0, &psi_d, Action::Bias(0.1)),
         event(1.0, &ship_delta, Action::Bias(0.01)),

@@ -8,7 +8,7 @@
 mod common;
 
 use common::{ROOT, packed_fmus_exist};
-use cosim::execution::{Execution, ScenarioManipulator};
+use cosim::execution::{Execution, ScenarioEvents};
 use cosim::scenario::{Format, Scenario};
 use cosim::ssp::SystemStructure;
 use proptest::prelude::*;
@@ -282,7 +282,7 @@ fn mutated_scenarios_parse_and_fit_or_fail_with_a_located_error() {
             let text = String::from_utf8_lossy(&bytes).into_owned();
             let outcome = no_panic("reading the scenario", &bytes, || {
                 let scenario = Scenario::parse(&text, format, name).map_err(|e| e.to_string())?;
-                ScenarioManipulator::new(scenario, &execution).map_err(|e| e.to_string())?;
+                ScenarioEvents::new(scenario, &execution).map_err(|e| e.to_string())?;
                 Ok::<(), String>(())
             })?;
             match outcome {

@@ -7,11 +7,16 @@
 //! - [`schedule`]: the order in which a Gauss-Seidel step visits the components;
 //! - [`execution`]: the loaded system, its connections, the algorithms, the modifiers that
 //!   scenario events put on variables, and the observers that see every communication point;
-//! - [`timeseries`]: results in the CSV format fmpy reads and writes.
+//! - [`timeseries`]: results in the CSV format fmpy reads and writes;
+//! - [`Simulation`]: the one way every front end builds and runs a system.
 
+pub mod errors;
 pub mod execution;
 pub mod scenario;
 pub mod schedule;
+pub mod simulation;
 pub mod slave;
 pub mod ssp;
 pub mod timeseries;
+
+pub use simulation::{Run, Simulation};

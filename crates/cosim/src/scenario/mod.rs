@@ -189,22 +189,7 @@ pub enum EventProblem {
 }
 
 /// Every problem [`Scenario::validate_against`] found, in file order.
-#[derive(Debug)]
-pub struct ScenarioErrors(pub Vec<ScenarioError>);
-
-impl fmt::Display for ScenarioErrors {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (index, error) in self.0.iter().enumerate() {
-            if index > 0 {
-                writeln!(f)?;
-            }
-            write!(f, "{error}")?;
-        }
-        Ok(())
-    }
-}
-
-impl std::error::Error for ScenarioErrors {}
+pub type ScenarioErrors = crate::errors::Errors<ScenarioError>;
 
 fn located(line: &Option<usize>, column: &Option<usize>) -> String {
     match (line, column) {
@@ -403,7 +388,9 @@ impl Scenario {
             })
             .collect();
         errors.sort_by_key(|(index, _)| *index);
-        Err(ScenarioErrors(errors.into_iter().map(|(_, e)| e).collect()))
+        Err(crate::errors::Errors(
+            errors.into_iter().map(|(_, e)| e).collect(),
+        ))
     }
 
     fn event_error(

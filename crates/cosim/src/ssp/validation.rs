@@ -4,7 +4,6 @@ use super::FMU_MIME_TYPE;
 use super::archive::Naming;
 use super::model::*;
 use std::collections::HashMap;
-use std::fmt;
 use std::path::{Path, PathBuf};
 
 /// A problem found by [`SystemStructure::validate`].
@@ -88,23 +87,8 @@ pub enum ValidationError {
     },
 }
 
-/// Every problem [`SystemStructure::validate`] found, in document order.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ValidationErrors(pub Vec<ValidationError>);
-
-impl fmt::Display for ValidationErrors {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (index, error) in self.0.iter().enumerate() {
-            if index > 0 {
-                writeln!(f)?;
-            }
-            write!(f, "{error}")?;
-        }
-        Ok(())
-    }
-}
-
-impl std::error::Error for ValidationErrors {}
+/// Every problem [`SystemStructure::validate`] found, in file order.
+pub type ValidationErrors = crate::errors::Errors<ValidationError>;
 
 impl SystemStructure {
     /// Checks the system as a whole and reports every problem, each with the file and line of
@@ -242,7 +226,7 @@ impl SystemStructure {
             Ok(())
         } else {
             errors.sort_by_key(validation_position);
-            Err(ValidationErrors(errors))
+            Err(crate::errors::Errors(errors))
         }
     }
 

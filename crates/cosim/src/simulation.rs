@@ -1,0 +1,315 @@
+//! One way to build a run: load a system, choose how to step it, what to change and what to
+//! record, and run it, as many times as wanted.
+//!
+//! ```no_run
+//! use cosim::Simulation;
+//!
+//! let mut simulation = Simulation::load("experiments/b6-2/SystemStructure.ssd")?
+//!     .step(0.1)?
+//!     .stop(300.0)
+//!     .scenario("experiments/b6-2/scenario.json")?
+//!     .record(&["ship.psi", "gear.delta"])?;
+//! let run = simulation.run(&mut [])?;
+//! assert!(run.failure.is_none());
+//! run.recording.write("b6-2.csv")?;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! The builder keeps the order the FMI standard asks for, so that callers need not: the stop
+//! time goes to `fmi2SetupExperiment`, the start values (the system's bindings, then those
+//! given with [`Simulation::set`]) before initialisation, and the scenario's events are
+//! resolved against the loaded system when it is given. A second [`Simulation::run`] resets the
+//! FMUs (`fmi2Reset`) and runs again from the start with the same settings.
+
+use crate::execution::{
+    self, Algorithm, Binding, Execution, ExecutionError, Manipulator, Observer, Probe, Recorder,
+    ScenarioEvents, Timings,
+};
+use crate::scenario::Scenario;
+use crate::slave::Value;
+use crate::ssp::SystemStructure;
+use crate::timeseries::TimeSeries;
+use model_description::Causality;
+use std::path::{Path, PathBuf};
+
+/// The communication step a simulation has until [`Simulation::step`] says otherwise, s.
+pub const DEFAULT_STEP: f64 = 0.1;
+
+/// A loaded system with the settings of its runs.
+pub struct Simulation {
+    execution: Execution,
+    /// The system structure's own start values.
+    system_bindings: Vec<Binding>,
+    /// Start values given with [`Simulation::set`], applied after the system's.
+    overrides: Vec<Binding>,
+    scenario: Option<(Scenario, ScenarioEvents)>,
+    stop: Option<f64>,
+    recorded: Vec<Probe>,
+    measure_time: bool,
+    /// Whether the FMUs have run since they were loaded or reset.
+    used: bool,
+    path: PathBuf,
+}
+
+/// What a run did.
+pub struct Run {
+    pub steps: u64,
+    pub end_time: f64,
+    /// The failure that ended the run early, if any; the recording up to it is kept.
+    pub failure: Option<ExecutionError>,
+    /// The variables given to [`Simulation::record`] at every communication point.
+    pub recording: TimeSeries,
+    /// The scenario events that fired: (time, description).
+    pub fired: Vec<(f64, String)>,
+    /// The time spent in the FMUs and in the master, if measured.
+    pub timings: Option<Timings>,
+    /// Wall time of the run, s.
+    pub seconds: f64,
+}
+
+impl Simulation {
+    /// Reads a system structure (an `.ssd`, an `.ssp` archive or a folder holding one),
+    /// validates it, loads and instantiates its FMUs and resolves its connections and
+    /// parameter bindings. The algorithm is Gauss-Seidel in the order of the connection graph,
+    /// the step [`DEFAULT_STEP`].
+    pub fn load(path: impl AsRef<Path>) -> Result<Simulation, ExecutionError> {
+        let path = path.as_ref();
+        let structure = SystemStructure::from_path(path)?;
+        let (execution, system_bindings) = Execution::from_system(&structure, DEFAULT_STEP)?;
+        Ok(Simulation {
+            execution,
+            system_bindings,
+            overrides: Vec::new(),
+            scenario: None,
+            stop: None,
+            recorded: Vec::new(),
+            measure_time: false,
+            used: false,
+            path: path.to_path_buf(),
+        })
+    }
+
+    /// The co-simulation algorithm.
+    pub fn algorithm(mut self, algorithm: Algorithm) -> Self {
+        self.execution.set_algorithm(algorithm);
+        self
+    }
+
+    /// Gauss-Seidel in this order of component names (each component once).
+    pub fn gauss_seidel_order(self, names: &[impl AsRef<str>]) -> Result<Self, ExecutionError> {
+        let all = self.execution.slave_names();
+        let mut order = Vec::new();
+        for name in names {
+            let name = name.as_ref();
+            let index = self.execution.slave_index(name).ok_or_else(|| {
+                ExecutionError::Order(format!(
+                    "no component named \"{name}\" (the system has {})",
+                    all.join(", ")
+                ))
+            })?;
+            if order.contains(&index) {
+                return Err(ExecutionError::Order(format!("\"{name}\" comes twice")));
+            }
+            order.push(index);
+        }
+        if order.len() != all.len() {
+            return Err(ExecutionError::Order(format!(
+                "every component must come once: {}",
+                all.join(", ")
+            )));
+        }
+        Ok(self.algorithm(Algorithm::GaussSeidel(order)))
+    }
+
+    /// The communication step, s.
+    pub fn step(mut self, step: f64) -> Result<Self, ExecutionError> {
+        if !(step.is_finite() && step > 0.0) {
+            return Err(ExecutionError::InvalidStep(step));
+        }
+        self.execution.set_step_size(step);
+        Ok(self)
+    }
+
+    /// The stop time, s. Without one, a run stops at the system's DefaultExperiment stopTime,
+    /// else at the scenario's end.
+    pub fn stop(mut self, stop: f64) -> Self {
+        self.stop = Some(stop);
+        self
+    }
+
+    /// Reads an OSP scenario (JSON or YAML) and checks its events against the system.
+    pub fn scenario(mut self, path: impl AsRef<Path>) -> Result<Self, ExecutionError> {
+        let scenario = Scenario::from_path(path)?;
+        let events = ScenarioEvents::new(scenario.clone(), &self.execution)?;
+        self.scenario = Some((scenario, events));
+        Ok(self)
+    }
+
+    /// Records these variables (`component.variable`) at every communication point.
+    pub fn record(mut self, paths: &[impl AsRef<str>]) -> Result<Self, ExecutionError> {
+        self.recorded = paths
+            .iter()
+            .map(|path| self.execution.probe(path.as_ref()))
+            .collect::<Result<_, _>>()?;
+        Ok(self)
+    }
+
+    /// Records every output of every component.
+    pub fn record_outputs(mut self) -> Result<Self, ExecutionError> {
+        let mut paths = Vec::new();
+        for name in self.execution.slave_names() {
+            for variable in self.execution.output_names(name).unwrap_or_default() {
+                paths.push(format!("{name}.{variable}"));
+            }
+        }
+        self = self.record(&paths)?;
+        Ok(self)
+    }
+
+    /// Measures the time spent in each FMU's calls and in the master (reading the clock costs
+    /// a little on every call).
+    pub fn measure_time(mut self, on: bool) -> Self {
+        self.measure_time = on;
+        self
+    }
+
+    /// Sets the start value of a parameter or input `component.variable` for the following
+    /// runs, over the system's own binding.
+    pub fn set(mut self, path: &str, value: Value) -> Result<Self, ExecutionError> {
+        let binding = self.binding(path, value)?;
+        self.set_start_value(binding);
+        Ok(self)
+    }
+
+    /// A start value for `component.variable`, checked against the variable.
+    pub fn binding(&self, path: &str, value: Value) -> Result<Binding, ExecutionError> {
+        let probe = self.execution.probe(path)?;
+        let variable = probe.variable;
+        if !matches!(variable.causality, Causality::Parameter | Causality::Input) {
+            return Err(ExecutionError::NotSettable {
+                path: path.to_string(),
+                causality: variable.causality,
+            });
+        }
+        let value = execution::conform(value, &variable, path)?;
+        Ok(Binding {
+            slave: probe.slave,
+            variable,
+            value,
+        })
+    }
+
+    /// Sets a start value resolved with [`Simulation::binding`] (replacing an earlier one of
+    /// the same variable).
+    pub fn set_start_value(&mut self, binding: Binding) {
+        let same = |b: &Binding| {
+            b.slave == binding.slave
+                && b.variable.value_reference == binding.variable.value_reference
+                && b.variable.kind == binding.variable.kind
+        };
+        match self.overrides.iter_mut().find(|b| same(b)) {
+            Some(existing) => *existing = binding,
+            None => self.overrides.push(binding),
+        }
+    }
+
+    /// Forgets the start values given with [`Simulation::set`]: back to the system's own.
+    pub fn clear_start_values(&mut self) {
+        self.overrides.clear();
+    }
+
+    /// The loaded system.
+    pub fn execution(&self) -> &Execution {
+        &self.execution
+    }
+
+    /// `component.variable` as a probe, for an observer.
+    pub fn probe(&self, path: &str) -> Result<Probe, ExecutionError> {
+        self.execution.probe(path)
+    }
+
+    /// The file the system was loaded from.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The stop time of the next run: the one given, else the system's, else the scenario's
+    /// end.
+    pub fn stop_time(&self) -> Option<f64> {
+        self.stop
+            .or(self.execution.stop_time())
+            .or(self.scenario.as_ref().and_then(|(s, _)| s.end))
+    }
+
+    /// Resets the FMUs (`fmi2Reset`) and the master's state, for a run from the start.
+    /// [`Simulation::run`] does it by itself before a second run.
+    pub fn reset(&mut self) -> Result<(), ExecutionError> {
+        self.execution.reset()?;
+        self.used = false;
+        Ok(())
+    }
+
+    /// Initialises the system and runs it to the stop time, the recorder and `observers`
+    /// seeing every communication point. A failure before the first step is an error; a
+    /// failure later ends the run, which keeps what was recorded up to it.
+    pub fn run(&mut self, observers: &mut [&mut dyn Observer]) -> Result<Run, ExecutionError> {
+        let stop = self.stop_time().ok_or(ExecutionError::NoStopTime)?;
+        let start = self.execution.start_time();
+        if !(stop.is_finite() && stop > start) {
+            return Err(ExecutionError::StopNotAfterStart { stop, start });
+        }
+        if self.used {
+            self.reset()?;
+        }
+        self.used = true;
+        let started = std::time::Instant::now();
+        // The FMUs are told the stop time of this run, not the system's default experiment.
+        self.execution.set_stop_time(Some(stop));
+        let bindings: Vec<Binding> = merged(&self.system_bindings, &self.overrides);
+        self.execution.initialize(&bindings)?;
+        if self.measure_time {
+            self.execution.measure_time();
+        }
+        let mut events = self.scenario.as_ref().map(|(_, events)| events.restarted());
+        let mut recorder = Recorder::new(self.recorded.clone());
+        let mut all: Vec<&mut dyn Observer> = Vec::with_capacity(observers.len() + 1);
+        all.push(&mut recorder);
+        for observer in observers.iter_mut() {
+            all.push(&mut **observer);
+        }
+        let outcome = execution::run(
+            &mut self.execution,
+            stop,
+            events.as_mut().map(|e| e as &mut dyn Manipulator),
+            &mut all,
+            |_| {},
+        );
+        Ok(Run {
+            steps: outcome.steps,
+            end_time: outcome.end_time,
+            failure: outcome.failure,
+            recording: recorder.series(),
+            fired: events.map(|e| e.fired).unwrap_or_default(),
+            timings: self.execution.timings().cloned(),
+            seconds: started.elapsed().as_secs_f64(),
+        })
+    }
+}
+
+/// The system's bindings with the overrides applied: an override replaces the binding of its
+/// variable in place, or comes after the system's bindings.
+fn merged(system: &[Binding], overrides: &[Binding]) -> Vec<Binding> {
+    let mut bindings = system.to_vec();
+    for binding in overrides {
+        let same = |b: &Binding| {
+            b.slave == binding.slave
+                && b.variable.value_reference == binding.variable.value_reference
+                && b.variable.kind == binding.variable.kind
+        };
+        match bindings.iter_mut().find(|b| same(b)) {
+            Some(existing) => existing.value = binding.value.clone(),
+            None => bindings.push(binding.clone()),
+        }
+    }
+    bindings
+}
