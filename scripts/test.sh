@@ -9,8 +9,9 @@ echo "== cargo fmt --check"
 cargo fmt --all --check
 echo "== cargo clippy (warnings are errors)"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
-echo "== pack the FMUs (release)"
+echo "== pack the FMUs (release) and the experiments as .ssp archives"
 cargo xtask package
+cargo xtask ssp
 echo "== cargo test"
 # The C-ABI tests load the FMU shared libraries, which only `cargo build` writes; the master's
 # tests load the packed FMUs.

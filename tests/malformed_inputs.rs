@@ -395,18 +395,18 @@ fn the_command_line_exits_with_a_message_on_broken_inputs() {
         panic!("{error}");
     }
     // Archives: truncated, not a zip, and a zip without a system.
-    let archive = std::fs::read(Path::new(ROOT).join("target/ssp/b6-2.ssp"));
-    if let Ok(archive) = archive {
-        for (name, bytes) in [
-            ("truncated.ssp", archive[..archive.len() / 2].to_vec()),
-            ("garbage.ssp", b"PK\x03\x04 not really a zip".to_vec()),
-        ] {
-            let path = dir.join(name);
-            std::fs::write(&path, bytes).unwrap();
-            let (code, stderr) = run(&["run", path.to_str().unwrap(), "--stop", "1"]);
-            assert_eq!(code, Some(1), "{stderr}");
-            assert!(stderr.contains(name), "{stderr}");
-        }
+    // (The test command packs the archives before the tests; this one must not skip.)
+    let archive = std::fs::read(Path::new(ROOT).join("target/ssp/b6-2.ssp"))
+        .expect("target/ssp/b6-2.ssp: run `cargo xtask ssp` first");
+    for (name, bytes) in [
+        ("truncated.ssp", archive[..archive.len() / 2].to_vec()),
+        ("garbage.ssp", b"PK\x03\x04 not really a zip".to_vec()),
+    ] {
+        let path = dir.join(name);
+        std::fs::write(&path, bytes).unwrap();
+        let (code, stderr) = run(&["run", path.to_str().unwrap(), "--stop", "1"]);
+        assert_eq!(code, Some(1), "{stderr}");
+        assert!(stderr.contains(name), "{stderr}");
     }
     let (code, stderr) = run(&["sweep", dir.join("missing.yaml").to_str().unwrap()]);
     assert_eq!(code, Some(1), "{stderr}");
