@@ -291,46 +291,75 @@ pub fn draw_to(
     Ok(())
 }
 
-/// The metrics table (markdown) of the closed-loop runs.
+/// The columns of the metrics table.
+pub const METRIC_COLUMNS: [&str; 8] = [
+    "run",
+    "overshoot (deg)",
+    "t90 (s)",
+    "steady error (deg)",
+    "heading IAE (deg s)",
+    "command TV (deg)",
+    "command reversals",
+    "max |c| (deg)",
+];
+
+/// The cells of one experiment's row of the metrics table, in the order of [`METRIC_COLUMNS`].
+pub fn metric_cells(experiment: &Experiment, m: &Metrics) -> [String; 8] {
+    [
+        experiment.id.to_uppercase(),
+        format!("{:.2}", m.overshoot_deg),
+        m.t90_s
+            .map_or("not reached".to_string(), |t| format!("{t:.1}")),
+        format!("{:.3}", m.steady_error_deg),
+        format!("{:.0}", m.heading_iae_deg_s),
+        format!("{:.1}", m.command_total_variation_deg),
+        m.command_reversals.to_string(),
+        format!("{:.2}", m.max_abs_c_deg),
+    ]
+}
+
+/// The metrics of the closed-loop runs as a Markdown table (`|` in a cell escaped).
 pub fn metrics_table(rows: &[(&Experiment, &Metrics)]) -> String {
-    let mut table = String::from(
-        "| run | overshoot (deg) | t90 (s) | steady error (deg) | heading IAE (deg s) | command TV (deg) | command reversals | max \\|c\\| (deg) |\n|---|---|---|---|---|---|---|---|\n",
-    );
-    for (experiment, m) in rows {
-        let t90 = m
-            .t90_s
-            .map_or("not reached".to_string(), |t| format!("{t:.1}"));
-        let _ = writeln!(
-            table,
-            "| {} | {:.2} | {t90} | {:.3} | {:.0} | {:.1} | {} | {:.2} |",
-            experiment.id.to_uppercase(),
-            m.overshoot_deg,
-            m.steady_error_deg,
-            m.heading_iae_deg_s,
-            m.command_total_variation_deg,
-            m.command_reversals,
-            m.max_abs_c_deg
-        );
+    let line = |cells: &[String]| {
+        let cells: Vec<String> = cells.iter().map(|c| c.replace('|', "\\|")).collect();
+        format!("| {} |\n", cells.join(" | "))
+    };
+    let header: Vec<String> = METRIC_COLUMNS.iter().map(|c| c.to_string()).collect();
+    let mut table = line(&header);
+    table += &format!("|{}\n", "---|".repeat(METRIC_COLUMNS.len()));
+    for (experiment, metrics) in rows {
+        table += &line(&metric_cells(experiment, metrics));
     }
     table
 }
 
-/// An HTML page with the plots and the metrics table of all runs.
-pub fn report_html(runs: &[(&Experiment, &Outcome)], table: &str) -> String {
+/// Text as HTML character data.
+fn escape_html(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// An HTML page with the plots of all runs and the metrics table of the closed-loop ones,
+/// rendered from the metrics themselves.
+pub fn report_html(runs: &[(&Experiment, &Outcome)]) -> String {
     let mut html = String::from(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>Reconfigurable ship steering: the paper's experiments</title>\n<style>body{font-family:sans-serif;max-width:70em;margin:2em auto;color:#222}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:.25em .6em}img{max-width:100%}</style></head><body>\n<h1>Reconfigurable control system for ship course-changing/keeping: the experiments</h1>\n<p>Omerdic, Roberts and Vukic (IFAC 2002), reproduced with the SteeringGear, Mariner and RcsController FMUs coupled by the ship-cosim master (Gauss-Seidel, h = 0.1 s).</p>\n<h2>Metrics</h2>\n<table>\n",
     );
-    for (i, line) in table.lines().enumerate() {
-        if i == 1 {
-            continue;
-        }
-        let cells: Vec<&str> = line.trim_matches('|').split('|').map(str::trim).collect();
-        let tag = if i == 0 { "th" } else { "td" };
+    let row = |html: &mut String, tag: &str, cells: &[String]| {
         html.push_str("<tr>");
         for cell in cells {
-            let _ = write!(html, "<{tag}>{}</{tag}>", cell.replace("\\|", "|"));
+            let _ = write!(html, "<{tag}>{}</{tag}>", escape_html(cell));
         }
         html.push_str("</tr>\n");
+    };
+    let header: Vec<String> = METRIC_COLUMNS.iter().map(|c| c.to_string()).collect();
+    row(&mut html, "th", &header);
+    for (experiment, outcome) in runs {
+        if let Some(metrics) = &outcome.metrics {
+            row(&mut html, "td", &metric_cells(experiment, metrics));
+        }
     }
     html.push_str("</table>\n<p>Overshoot beyond the set course; t90: first time at 90 % of the course change; steady error: largest |heading error| over the last 60 s; heading IAE: integral of |psi_d - psi|; command TV: total variation of delta_c (the oscillation measure); reversals: of delta_c by more than 0.1 deg.</p>\n");
     for (experiment, outcome) in runs {

@@ -332,7 +332,7 @@ fn experiments(dir: &std::path::Path, out: &std::path::Path, step: f64) -> Resul
     let table = ex::metrics_table(&rows);
     std::fs::write(out.join("metrics.md"), &table)?;
     let runs: Vec<_> = outcomes.iter().map(|(e, o)| (*e, o)).collect();
-    std::fs::write(out.join("report.html"), ex::report_html(&runs, &table))?;
+    std::fs::write(out.join("report.html"), ex::report_html(&runs))?;
     out!("{table}");
     outln!(
         "wrote the CSVs, plots (PNG, SVG), metrics.md and report.html to {}",
