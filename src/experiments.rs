@@ -11,7 +11,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// One experiment of the paper.
-pub struct Experiment {
+pub struct PaperExperiment {
     pub id: &'static str,
     pub figure: &'static str,
     pub title: &'static str,
@@ -19,32 +19,32 @@ pub struct Experiment {
     pub course_change_deg: Option<f64>,
 }
 
-pub const EXPERIMENTS: [Experiment; 5] = [
-    Experiment {
+pub const EXPERIMENTS: [PaperExperiment; 5] = [
+    PaperExperiment {
         id: "fig8",
         figure: "Fig. 8",
         title: "Steering gear alone: K1 and K2 reduced by 40 % and 70 % at t = 100 s and 200 s",
         course_change_deg: None,
     },
-    Experiment {
+    PaperExperiment {
         id: "a1-1",
         figure: "Fig. 12",
         title: "A1-1: course change 30 deg, healthy, without compensator",
         course_change_deg: Some(30.0),
     },
-    Experiment {
+    PaperExperiment {
         id: "b6-1",
         figure: "Fig. 13",
         title: "B6-1: course change 30 deg, K1 and K2 down 70 % at t = 20 s and 80 s, without compensator",
         course_change_deg: Some(30.0),
     },
-    Experiment {
+    PaperExperiment {
         id: "b6-2",
         figure: "Fig. 14",
         title: "B6-2: as B6-1, with compensator C1",
         course_change_deg: Some(30.0),
     },
-    Experiment {
+    PaperExperiment {
         id: "b6-3",
         figure: "Fig. 15",
         title: "B6-3: as B6-1, with compensator C2",
@@ -143,7 +143,7 @@ fn degrees(values: Vec<f64>) -> Vec<f64> {
 
 /// The panels of the paper's Figs. 12-15 (or Fig. 8) for a run, in `dir` as PNG and SVG.
 pub fn draw(
-    experiment: &Experiment,
+    experiment: &PaperExperiment,
     series: &TimeSeries,
     dir: &Path,
 ) -> Result<Vec<PathBuf>, plot::PlotError> {
@@ -157,7 +157,7 @@ pub fn draw(
 
 /// The panels of a run into each of `paths` (the format follows the extension).
 pub fn draw_to(
-    experiment: &Experiment,
+    experiment: &PaperExperiment,
     series: &TimeSeries,
     paths: &[PathBuf],
 ) -> Result<(), plot::PlotError> {
@@ -304,7 +304,7 @@ pub const METRIC_COLUMNS: [&str; 8] = [
 ];
 
 /// The cells of one experiment's row of the metrics table, in the order of [`METRIC_COLUMNS`].
-pub fn metric_cells(experiment: &Experiment, m: &Metrics) -> [String; 8] {
+pub fn metric_cells(experiment: &PaperExperiment, m: &Metrics) -> [String; 8] {
     [
         experiment.id.to_uppercase(),
         format!("{:.2}", m.overshoot_deg),
@@ -319,7 +319,7 @@ pub fn metric_cells(experiment: &Experiment, m: &Metrics) -> [String; 8] {
 }
 
 /// The metrics of the closed-loop runs as a Markdown table (`|` in a cell escaped).
-pub fn metrics_table(rows: &[(&Experiment, &Metrics)]) -> String {
+pub fn metrics_table(rows: &[(&PaperExperiment, &Metrics)]) -> String {
     let line = |cells: &[String]| {
         let cells: Vec<String> = cells.iter().map(|c| c.replace('|', "\\|")).collect();
         format!("| {} |\n", cells.join(" | "))
@@ -343,7 +343,7 @@ fn escape_html(text: &str) -> String {
 
 /// An HTML page with the plots of all runs and the metrics table of the closed-loop ones,
 /// rendered from the metrics themselves.
-pub fn report_html(runs: &[(&Experiment, &Outcome)]) -> String {
+pub fn report_html(runs: &[(&PaperExperiment, &Outcome)]) -> String {
     let mut html = String::from(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>Reconfigurable ship steering: the paper's experiments</title>\n<style>body{font-family:sans-serif;max-width:70em;margin:2em auto;color:#222}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:.25em .6em}img{max-width:100%}</style></head><body>\n<h1>Reconfigurable control system for ship course-changing/keeping: the experiments</h1>\n<p>Omerdic, Roberts and Vukic (IFAC 2002), reproduced with the SteeringGear, Mariner and RcsController FMUs coupled by the ship-cosim master (Gauss-Seidel, h = 0.1 s).</p>\n<h2>Metrics</h2>\n<table>\n",
     );

@@ -371,7 +371,7 @@ fn inspect(path: &std::path::Path) -> Result<()> {
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("fmu"));
     if is_fmu {
-        let fmu = cosim::slave::Fmu::load(path)?;
+        let fmu = cosim::slave::LoadedFmu::load(path)?;
         let description = fmu.description();
         outln!(
             "{} ({}), FMI {}, GUID {}",

@@ -7,7 +7,7 @@ mod common;
 use common::{ROOT, packed_fmus_exist, scratch};
 use cosim::Simulation;
 use cosim::execution::Algorithm;
-use cosim::slave::{Fmu, Slave, Value};
+use cosim::slave::{LoadedFmu, Slave, Value};
 use std::path::Path;
 
 const A1_1: &str = "experiments/a1-1/SystemStructure.ssd";
@@ -75,7 +75,7 @@ fn a_transformed_connection_writes_factor_times_source_plus_offset() {
 struct PlainLoop {
     // Instances before the FMUs that own their unpacked folders: dropped first.
     slaves: Vec<Slave>,
-    _fmus: Vec<Fmu>,
+    _fmus: Vec<LoadedFmu>,
 }
 
 impl PlainLoop {
@@ -87,7 +87,8 @@ impl PlainLoop {
             ("gear", "SteeringGear"),
             ("ship", "Mariner"),
         ] {
-            let fmu = Fmu::load(&Path::new(ROOT).join(format!("target/fmu/{file}.fmu"))).unwrap();
+            let fmu =
+                LoadedFmu::load(&Path::new(ROOT).join(format!("target/fmu/{file}.fmu"))).unwrap();
             slaves.push(fmu.instantiate(name).unwrap());
             fmus.push(fmu);
         }

@@ -1,6 +1,6 @@
 //! The master's FMU layer loads the packed FMUs with the `fmi` crate and drives them.
 
-use cosim::slave::{Fmu, SlaveError, Value};
+use cosim::slave::{LoadedFmu, SlaveError, Value};
 use std::path::Path;
 
 fn packed(name: &str) -> std::path::PathBuf {
@@ -17,7 +17,7 @@ fn packed(name: &str) -> std::path::PathBuf {
 
 #[test]
 fn the_steering_gear_fmu_runs_through_the_fmi_crate() {
-    let fmu = Fmu::load(&packed("SteeringGear")).unwrap();
+    let fmu = LoadedFmu::load(&packed("SteeringGear")).unwrap();
     let mut slave = fmu.instantiate("gear").unwrap();
     let command = slave.variable("delta_c").unwrap().clone();
     let rudder = slave.variable("delta").unwrap().clone();
@@ -42,7 +42,7 @@ fn the_steering_gear_fmu_runs_through_the_fmi_crate() {
 
 #[test]
 fn errors_name_the_fmu_the_call_and_the_variable() {
-    let fmu = Fmu::load(&packed("SteeringGear")).unwrap();
+    let fmu = LoadedFmu::load(&packed("SteeringGear")).unwrap();
     let mut slave = fmu.instantiate("gear").unwrap();
     assert!(matches!(
         slave.variable("nope"),
@@ -60,7 +60,7 @@ fn errors_name_the_fmu_the_call_and_the_variable() {
         error.contains("fmi2DoStep") && error.contains("t = 0"),
         "{error}"
     );
-    let missing = Fmu::load(Path::new("no/such.fmu"))
+    let missing = LoadedFmu::load(Path::new("no/such.fmu"))
         .err()
         .unwrap()
         .to_string();

@@ -172,7 +172,7 @@ pub struct VariableRef {
 }
 
 /// A loaded FMU (the unpacked archive) from which instances are made.
-pub struct Fmu {
+pub struct LoadedFmu {
     path: PathBuf,
     // Declared before `import`? No: instances are separate values; `import` owns the unpacked
     // folder, which must outlive every instance made from it (see `Slave`).
@@ -180,9 +180,9 @@ pub struct Fmu {
     description: ModelDescription,
 }
 
-impl Fmu {
+impl LoadedFmu {
     /// Unpacks and reads an FMU.
-    pub fn load(path: &Path) -> Result<Fmu, SlaveError> {
+    pub fn load(path: &Path) -> Result<LoadedFmu, SlaveError> {
         let fail = |message: String| SlaveError::Load {
             path: path.display().to_string(),
             message,
@@ -196,7 +196,7 @@ impl Fmu {
         if description.co_simulation.is_none() {
             return Err(fail("the FMU does not support co-simulation".into()));
         }
-        Ok(Fmu {
+        Ok(LoadedFmu {
             path: path.to_path_buf(),
             import: std::rc::Rc::new(import),
             description,

@@ -3,7 +3,7 @@
 
 use super::transfer::{Connections, Endpoint, Link};
 use super::{Algorithm, Binding, Execution, ExecutionError};
-use crate::slave::{Fmu, Slave, Value, VariableRef};
+use crate::slave::{LoadedFmu, Slave, Value, VariableRef};
 use crate::ssp::{self, Connection, SystemStructure};
 use model_description::ValueKind;
 
@@ -50,7 +50,9 @@ impl Execution {
 }
 
 /// Every component's FMU loaded and instantiated under the component's name.
-fn instantiate(structure: &SystemStructure) -> Result<(Vec<Fmu>, Vec<Slave>), ExecutionError> {
+fn instantiate(
+    structure: &SystemStructure,
+) -> Result<(Vec<LoadedFmu>, Vec<Slave>), ExecutionError> {
     let file = structure.ssd_file.display().to_string();
     let mut fmus = Vec::new();
     let mut slaves = Vec::new();
@@ -64,7 +66,7 @@ fn instantiate(structure: &SystemStructure) -> Result<(Vec<Fmu>, Vec<Slave>), Ex
                     component: component.name.clone(),
                     message,
                 })?;
-        let fmu = Fmu::load(&path)?;
+        let fmu = LoadedFmu::load(&path)?;
         slaves.push(fmu.instantiate(&component.name)?);
         fmus.push(fmu);
     }

@@ -21,7 +21,7 @@ pub use observers::{Observer, Probe, ProbeReader, Recorder};
 pub use timing::Timings;
 
 use crate::scenario::{ScenarioError, ScenarioErrors};
-use crate::slave::{Fmu, Slave, SlaveError, Value, VariableRef};
+use crate::slave::{LoadedFmu, Slave, SlaveError, Value, VariableRef};
 use crate::ssp::{SspError, SystemStructure, ValidationErrors};
 use model_description::Causality;
 use modifiers::Modifiers;
@@ -93,7 +93,7 @@ pub struct Execution {
     names: Vec<String>,
     slaves: Vec<Slave>,
     // The FMUs own the unpacked archives: they must outlive the slaves (dropped after them).
-    _fmus: Vec<Fmu>,
+    _fmus: Vec<LoadedFmu>,
     connections: Connections,
     modifiers: Modifiers,
     algorithm: Algorithm,
