@@ -1,0 +1,209 @@
+//! Parameter sweeps of the closed loop: a grid of scenarios (fault factors and onset times,
+//! compensator settings, course changes, any parameter of any component) run in parallel on a
+//! pool of threads, each scenario scored with the closed-loop metrics, into one CSV and a heat
+//! map of a chosen metric.
+//!
+//! The grid is written in a sweep file (YAML or JSON):
+//!
+//! ```yaml
+//! system: ../experiments/b6-1/SystemStructure.ssd   # relative to this file
+//! stop: 300                                         # s
+//! step: 0.1                                         # s (default 0.1)
+//! algorithm: gauss-seidel                           # or jacobi (default gauss-seidel)
+//! scenario: ../experiments/b6-1/scenario.json       # optional, applied to every run
+//! set: {gear.t1: 20, gear.t2: 80}                   # optional, for every run
+//! axes:
+//!   - {name: f1, parameter: gear.f1, values: [0.2, 0.5, 1.0]}
+//!   - {name: course (deg), parameter: rcs.psi_d, unit: deg, values: [10, 30]}
+//!   - name: compensator
+//!     levels:
+//!       - {label: "off", set: {rcs.compensator_on: false}}
+//!       - {label: C1, set: {rcs.compensator_on: true, rcs.compensator: 1}}
+//! heatmap: {x: f1, y: compensator, metric: overshoot_deg, reduce: mean}
+//! ```
+//!
+//! Values are SI unless an axis says `unit: deg` (then they are degrees, converted to rad).
+//! Every scenario is the product of one level of each axis; they are numbered with the last
+//! axis varying fastest.
+//!
+//! Each worker thread loads the system once and runs its scenarios one after another on it,
+//! resetting the FMUs (`fmi2Reset`) in between: loading (unzipping, `dlopen`) would otherwise
+//! cost more than a 300 s run. A run gives the same numbers on any thread and in any order.
+
+mod file;
+mod output;
+mod run;
+
+pub use output::{draw_heat_map, heat_map_values, write_csv};
+pub use run::{Row, RunError, run};
+
+use cosim::execution::{Algorithm, ExecutionError};
+use rcs::Metrics;
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+/// Why a sweep could not be read or run.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    #[error("{path}: cannot read: {source}")]
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("{path}: {message}")]
+    Syntax { path: String, message: String },
+    #[error("{path}: {message}")]
+    Invalid { path: String, message: String },
+    #[error("{path}: {source}")]
+    Execution {
+        path: String,
+        source: Box<ExecutionError>,
+    },
+    #[error("cannot start {threads} worker threads: {message}")]
+    Pool { threads: usize, message: String },
+    #[error("{path}: {source}")]
+    Write {
+        path: String,
+        source: std::io::Error,
+    },
+}
+
+/// A value as the sweep file writes it.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum Scalar {
+    Boolean(bool),
+    Integer(i64),
+    Real(f64),
+    Text(String),
+}
+
+/// One level of an axis: its label in the CSV and the variables it sets.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Level {
+    pub label: String,
+    /// (component.variable, value) in SI.
+    pub set: Vec<(String, Scalar)>,
+}
+
+/// One swept quantity.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    pub name: String,
+    pub levels: Vec<Level>,
+}
+
+/// How the cells of a heat map combine the scenarios that differ in the other axes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reduce {
+    Mean,
+    Max,
+    Min,
+}
+
+/// What to draw: `metric` over the levels of axes `x` and `y`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeatMapSpec {
+    pub x: String,
+    pub y: String,
+    pub metric: String,
+    pub reduce: Reduce,
+}
+
+/// A sweep file, read and checked on its own (names are checked against the system by
+/// [`run`]).
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    pub path: PathBuf,
+    pub system: PathBuf,
+    pub stop: f64,
+    pub step: f64,
+    pub algorithm: Option<Algorithm>,
+    pub scenario: Option<PathBuf>,
+    fixed: Vec<(String, Scalar)>,
+    pub axes: Vec<Axis>,
+    pub heat_map: Option<HeatMapSpec>,
+}
+
+/// Reads one metric of a run as a number (NaN where it has none).
+pub type MetricOf = fn(&Metrics) -> f64;
+
+/// The metrics written for every scenario: (CSV column, value).
+pub const METRICS: [(&str, MetricOf); 12] = [
+    ("overshoot_deg", |m| m.overshoot_deg),
+    ("t90_s", |m| m.t90_s.unwrap_or(f64::NAN)),
+    ("steady_error_deg", |m| m.steady_error_deg),
+    ("heading_iae_deg_s", |m| m.heading_iae_deg_s),
+    ("command_total_variation_deg", |m| {
+        m.command_total_variation_deg
+    }),
+    ("command_reversals", |m| m.command_reversals as f64),
+    ("shortest_reversal_interval_s", |m| {
+        m.shortest_reversal_interval_s.unwrap_or(f64::NAN)
+    }),
+    ("autopilot_total_variation_deg", |m| {
+        m.autopilot_total_variation_deg
+    }),
+    ("max_abs_c_deg", |m| m.max_abs_c_deg),
+    ("rms_c_deg", |m| m.rms_c_deg),
+    ("rms_residual_deg", |m| m.rms_residual_deg),
+    ("steady_mean_error_deg", |m| m.steady_mean_error_deg),
+];
+
+fn metric_index(name: &str) -> Option<usize> {
+    METRICS.iter().position(|(n, _)| *n == name)
+}
+
+fn scalar_text(value: &Scalar) -> String {
+    match value {
+        Scalar::Boolean(b) => b.to_string(),
+        Scalar::Integer(i) => i.to_string(),
+        Scalar::Real(r) => r.to_string(),
+        Scalar::Text(t) => t.clone(),
+    }
+}
+
+impl Sweep {
+    /// Reads a sweep file (`.yaml`, `.yml` or `.json`).
+    pub fn from_path(path: impl AsRef<Path>) -> Result<Sweep, SweepError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| SweepError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        Sweep::parse(&text, path)
+    }
+
+    /// The number of scenarios of the grid.
+    pub fn len(&self) -> usize {
+        self.axes.iter().map(|a| a.levels.len()).product()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The level of each axis in scenario `index` (the last axis varies fastest).
+    pub fn levels_of(&self, mut index: usize) -> Vec<usize> {
+        let mut levels = vec![0; self.axes.len()];
+        for (slot, axis) in levels.iter_mut().zip(&self.axes).rev() {
+            *slot = index % axis.levels.len();
+            index /= axis.levels.len();
+        }
+        levels
+    }
+
+    fn error(&self, message: String) -> SweepError {
+        SweepError::Invalid {
+            path: self.path.display().to_string(),
+            message,
+        }
+    }
+}
+
+fn axis_names(axes: &[Axis]) -> String {
+    axes.iter()
+        .map(|a| format!("\"{}\"", a.name))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
