@@ -1,17 +1,20 @@
 //! One way to build a run: load a system, choose how to step it, what to change and what to
 //! record, and run it, as many times as wanted.
 //!
-//! ```no_run
+//! ```
 //! use cosim::Simulation;
 //!
-//! let mut simulation = Simulation::load("experiments/b6-2/SystemStructure.ssd")?
+//! // A1-1 of the paper (the FMUs packed by `cargo xtask package`): a 30 deg course change.
+//! let system = concat!(env!("CARGO_MANIFEST_DIR"), "/../../experiments/a1-1/SystemStructure.ssd");
+//! let mut simulation = Simulation::load(system)?
 //!     .step(0.1)?
-//!     .stop(300.0)
-//!     .scenario("experiments/b6-2/scenario.json")?
+//!     .stop(60.0)
 //!     .record(&["ship.psi", "gear.delta"])?;
 //! let run = simulation.run(&mut [])?;
 //! assert!(run.failure.is_none());
-//! run.recording.write("b6-2.csv")?;
+//! assert_eq!(run.recording.rows.len(), 601);
+//! let heading_deg = run.recording.rows.last().unwrap()[1].to_degrees();
+//! assert!(heading_deg > 20.0, "the ship has turned most of the way: {heading_deg} deg");
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
