@@ -1,12 +1,20 @@
 //! Checks of a model description beyond what `fmpy validate` covers.
 //!
-//! fmpy 0.3.32 validates the schema and the ModelStructure but not, for example, that value
-//! references are unique per type or that inputs carry no `initial` attribute (the standard
-//! forbids both). These checks run in the build script of every FMU crate, so a broken
-//! description fails the build, and again in the test suite against the packed FMUs.
+//! fmpy 0.3.32 validates the schema and the ModelStructure but not, for example, that inputs
+//! carry no `initial` attribute (the standard forbids it), that alias variables agree, or that
+//! an Enumeration's start value is one of its items. These checks run in the build script of
+//! every FMU crate, so a broken description fails the build, again in the test suite against
+//! the packed FMUs, and on descriptions of other tools' FMUs.
+//!
+//! Variables that share a value reference and a kind are aliases, which FMI 2.0 allows (an
+//! Enumeration shares the Integers' references); the kit's own FMUs have none, which
+//! [`codegen`](crate::codegen) enforces.
 
-use crate::{Causality, Initial, ModelDescription, ValueKind, Variability, VariableValue};
-use std::collections::{HashMap, HashSet};
+use crate::{
+    BaseType, Causality, Initial, ModelDescription, ScalarVariable, ValueKind, Variability,
+    VariableValue,
+};
+use std::collections::{BTreeSet, HashMap, HashSet};
 
 /// Every problem found, one sentence each; empty when the description is sound.
 pub fn problems(description: &ModelDescription) -> Vec<String> {
@@ -29,19 +37,44 @@ pub fn problems(description: &ModelDescription) -> Vec<String> {
     }
 
     let mut names = HashSet::new();
-    let mut references: HashMap<(ValueKind, u32), &str> = HashMap::new();
+    let mut references: HashMap<(ValueKind, u32), &ScalarVariable> = HashMap::new();
     let units: HashSet<&str> = description
         .unit_definitions
         .units
         .iter()
         .map(|u| u.name.as_str())
         .collect();
-    let types: HashSet<&str> = description
-        .type_definitions
-        .simple_types
-        .iter()
-        .map(|t| t.name.as_str())
-        .collect();
+    let mut types: HashMap<&str, Option<BaseType>> = HashMap::new();
+    for simple in &description.type_definitions.simple_types {
+        let name = simple.name.as_str();
+        if types.insert(name, simple.base_type()).is_some() {
+            problems.push(format!("type \"{name}\" is declared twice"));
+        }
+        if simple.base_type().is_none() {
+            problems.push(format!("type \"{name}\" has no type element"));
+        }
+        if let Some(enumeration) = &simple.enumeration {
+            if enumeration.items.is_empty() {
+                problems.push(format!("enumeration type \"{name}\" has no items"));
+            }
+            let mut item_names = HashSet::new();
+            let mut item_values = HashSet::new();
+            for item in &enumeration.items {
+                if !item_names.insert(item.name.as_str()) {
+                    problems.push(format!(
+                        "enumeration type \"{name}\": item name \"{}\" is declared twice",
+                        item.name
+                    ));
+                }
+                if !item_values.insert(item.value) {
+                    problems.push(format!(
+                        "enumeration type \"{name}\": item value {} is declared twice",
+                        item.value
+                    ));
+                }
+            }
+        }
+    }
 
     for variable in variables {
         let name = variable.name.as_str();
@@ -52,11 +85,30 @@ pub fn problems(description: &ModelDescription) -> Vec<String> {
             problems.push("a variable named \"time\" confuses FMIL-based tools".to_string());
         }
         let key = (variable.kind(), variable.value_reference);
-        if let Some(other) = references.insert(key, name) {
-            problems.push(format!(
-                "{} value reference {} is used by both \"{other}\" and \"{name}\"",
-                key.0, key.1
-            ));
+        if let Some(first) = references.get(&key) {
+            // An alias: one value, so two start values must agree.
+            if let (Some(a), Some(b)) = (start_text(first), start_text(variable)) {
+                if a != b {
+                    problems.push(format!(
+                        "aliases \"{}\" and \"{name}\" ({} value reference {}) have different start values {a} and {b}",
+                        first.name, key.0, key.1
+                    ));
+                }
+            }
+        } else {
+            references.insert(key, variable);
+        }
+        if let Some(declared) = variable.declared_type() {
+            match types.get(declared) {
+                None => problems.push(format!(
+                    "\"{name}\": declaredType \"{declared}\" is not defined"
+                )),
+                Some(Some(base)) if *base != variable.base_type() => problems.push(format!(
+                    "\"{name}\": declaredType \"{declared}\" is a {base} type, the variable is {}",
+                    variable.base_type()
+                )),
+                Some(_) => {}
+            }
         }
         if variable.causality == Causality::Input && variable.initial.is_some() {
             problems.push(format!(
@@ -110,10 +162,14 @@ pub fn problems(description: &ModelDescription) -> Vec<String> {
                         problems.push(format!("\"{name}\": unit \"{unit}\" is not defined"));
                     }
                 }
-                if let Some(declared) = &real.declared_type {
-                    if !types.contains(declared.as_str()) {
+                if let Some(index) = real.derivative {
+                    let state = usize::try_from(index)
+                        .ok()
+                        .and_then(|i| i.checked_sub(1))
+                        .and_then(|i| variables.get(i));
+                    if state.is_none_or(|s| s.kind() != ValueKind::Real) {
                         problems.push(format!(
-                            "\"{name}\": declaredType \"{declared}\" is not defined"
+                            "\"{name}\": derivative {index} is not the index of a Real variable"
                         ));
                     }
                 }
@@ -135,6 +191,21 @@ pub fn problems(description: &ModelDescription) -> Vec<String> {
                 }
             }
             VariableValue::Integer(integer) => {
+                if let (Some(start), Some(items)) =
+                    (integer.start, description.enumeration_items(variable))
+                {
+                    if !items.iter().any(|item| item.value == start) {
+                        problems.push(format!(
+                            "\"{name}\": start {start} is not the value of an item of \"{}\"",
+                            variable.declared_type().unwrap_or_default()
+                        ));
+                    }
+                }
+                if let (Some(min), Some(max)) = (integer.min, integer.max) {
+                    if min > max {
+                        problems.push(format!("\"{name}\": min {min} is above max {max}"));
+                    }
+                }
                 if let (Some(start), Some(min)) = (integer.start, integer.min) {
                     if start < min {
                         problems.push(format!("\"{name}\": start {start} is below min {min}"));
@@ -169,16 +240,51 @@ pub fn problems(description: &ModelDescription) -> Vec<String> {
             "ModelStructure/Outputs lists indices {listed:?}, the outputs are at {output_indices:?}"
         ));
     }
-    let expected_initial: Vec<usize> = variables
+    // InitialUnknowns: the outputs and the states and derivatives (of ModelStructure/
+    // Derivatives) whose initial is approx or calculated, and the calculated parameters; in
+    // the order of ModelVariables.
+    let approx_or_calculated = |v: &ScalarVariable| {
+        matches!(
+            v.initial_or_default(),
+            Some(Initial::Approx | Initial::Calculated)
+        )
+    };
+    let mut expected_initial: BTreeSet<usize> = variables
         .iter()
         .enumerate()
         .filter(|(_, v)| {
-            (v.causality == Causality::Output
-                && matches!(v.initial, Some(Initial::Approx | Initial::Calculated)))
+            (v.causality == Causality::Output && approx_or_calculated(v))
                 || v.causality == Causality::CalculatedParameter
         })
         .map(|(i, _)| i + 1)
         .collect();
+    for unknown in &description.model_structure.derivatives.unknowns {
+        let Some(derivative) = unknown.index.checked_sub(1).and_then(|i| variables.get(i)) else {
+            continue;
+        };
+        let state = match &derivative.value {
+            VariableValue::Real(real) => real.derivative,
+            _ => None,
+        };
+        let Some(state) = state else {
+            problems.push(format!(
+                "\"{}\" is listed in ModelStructure/Derivatives but has no derivative attribute",
+                derivative.name
+            ));
+            continue;
+        };
+        if approx_or_calculated(derivative) {
+            expected_initial.insert(unknown.index);
+        }
+        let state_index = state as usize;
+        if variables
+            .get(state_index.wrapping_sub(1))
+            .is_some_and(approx_or_calculated)
+        {
+            expected_initial.insert(state_index);
+        }
+    }
+    let expected_initial: Vec<usize> = expected_initial.into_iter().collect();
     let listed_initial: Vec<usize> = description
         .model_structure
         .initial_unknowns
@@ -191,13 +297,17 @@ pub fn problems(description: &ModelDescription) -> Vec<String> {
             "ModelStructure/InitialUnknowns lists indices {listed_initial:?}, expected {expected_initial:?}"
         ));
     }
-    let all_unknowns = description
-        .model_structure
+    let structure = &description.model_structure;
+    let all_unknowns = structure
         .outputs
         .unknowns
         .iter()
-        .chain(&description.model_structure.initial_unknowns.unknowns);
+        .chain(&structure.derivatives.unknowns)
+        .chain(&structure.initial_unknowns.unknowns);
     for unknown in all_unknowns {
+        if unknown.index == 0 || unknown.index > variables.len() {
+            problems.push(format!("Unknown {} is out of range", unknown.index));
+        }
         if let Some(deps) = unknown.dependency_indices() {
             match deps {
                 Err(message) => problems.push(format!("Unknown {}: {message}", unknown.index)),
@@ -215,6 +325,16 @@ pub fn problems(description: &ModelDescription) -> Vec<String> {
         }
     }
     problems
+}
+
+/// The start value of a variable as text, to compare aliases.
+fn start_text(variable: &ScalarVariable) -> Option<String> {
+    match &variable.value {
+        VariableValue::Real(r) => r.start.map(|s| format!("{s:?}")),
+        VariableValue::Integer(i) => i.start.map(|s| s.to_string()),
+        VariableValue::Boolean(b) => b.start.map(|s| s.to_string()),
+        VariableValue::String(s) => s.start.as_ref().map(|s| format!("{s:?}")),
+    }
 }
 
 #[cfg(test)]
@@ -247,14 +367,108 @@ mod tests {
     }
 
     #[test]
-    fn duplicate_value_reference_of_the_same_type_is_reported() {
+    fn aliases_with_different_start_values_are_reported() {
+        // k shares u's Real value reference 0: an alias, whose start 1 contradicts u's 0.
         let text = SOUND.replace(
             r#"name="k" valueReference="2""#,
-            r#"name="k" valueReference="1""#,
+            r#"name="k" valueReference="0""#,
         );
         let found = problems_of(&text);
         assert!(
-            found.iter().any(|p| p.contains("value reference 1")),
+            found
+                .iter()
+                .any(|p| p.contains("aliases \"u\" and \"k\" (Real value reference 0)")),
+            "{found:?}"
+        );
+        // The same start value is a sound alias.
+        let agreeing = text.replace(
+            r#"<Real start="1" min="0"/>"#,
+            r#"<Real start="0" min="0"/>"#,
+        );
+        assert_eq!(problems_of(&agreeing), Vec::<String>::new());
+    }
+
+    const ENUMERATION: &str = r#"<fmiModelDescription fmiVersion="2.0" modelName="M" guid="{1}">
+  <CoSimulation modelIdentifier="M"/>
+  <TypeDefinitions>
+    <SimpleType name="E"><Enumeration><Item name="a" value="1"/><Item name="b" value="2"/></Enumeration></SimpleType>
+  </TypeDefinitions>
+  <ModelVariables>
+    <ScalarVariable name="e" valueReference="0" causality="parameter" variability="fixed"><Enumeration declaredType="E" start="2"/></ScalarVariable>
+    <ScalarVariable name="n" valueReference="1" causality="parameter" variability="fixed"><Integer start="2"/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure/>
+</fmiModelDescription>"#;
+
+    #[test]
+    fn a_sound_enumeration_has_no_problems() {
+        assert_eq!(problems_of(ENUMERATION), Vec::<String>::new());
+    }
+
+    #[test]
+    fn an_enumeration_start_that_is_no_item_is_reported() {
+        let found = problems_of(&ENUMERATION.replace(
+            r#"start="2"/></ScalarVariable>
+    <ScalarVariable name="n""#,
+            r#"start="3"/></ScalarVariable>
+    <ScalarVariable name="n""#,
+        ));
+        assert_eq!(
+            found,
+            ["\"e\": start 3 is not the value of an item of \"E\""],
+            "{found:?}"
+        );
+    }
+
+    #[test]
+    fn an_enumeration_shares_the_integer_value_references() {
+        let found = problems_of(&ENUMERATION.replace(
+            r#"name="n" valueReference="1""#,
+            r#"name="n" valueReference="0""#,
+        ));
+        // Same start (2): a sound alias of an Integer and an Enumeration.
+        assert_eq!(found, Vec::<String>::new());
+        let conflicting = ENUMERATION
+            .replace(
+                r#"name="n" valueReference="1""#,
+                r#"name="n" valueReference="0""#,
+            )
+            .replace(r#"<Integer start="2"/>"#, r#"<Integer start="1"/>"#);
+        let found = problems_of(&conflicting);
+        assert!(
+            found
+                .iter()
+                .any(|p| p.contains("aliases \"e\" and \"n\" (Integer value reference 0)")),
+            "{found:?}"
+        );
+    }
+
+    #[test]
+    fn bad_enumeration_types_are_reported() {
+        let text = ENUMERATION.replace(
+            r#"<Item name="b" value="2"/>"#,
+            r#"<Item name="a" value="1"/>"#,
+        );
+        let found = problems_of(&text);
+        assert!(
+            found
+                .iter()
+                .any(|p| p.contains("item name \"a\" is declared twice")),
+            "{found:?}"
+        );
+        assert!(
+            found
+                .iter()
+                .any(|p| p.contains("item value 1 is declared twice")),
+            "{found:?}"
+        );
+        let empty = ENUMERATION.replace(
+            r#"<Enumeration><Item name="a" value="1"/><Item name="b" value="2"/></Enumeration>"#,
+            "<Enumeration/>",
+        );
+        let found = problems_of(&empty);
+        assert!(
+            found.iter().any(|p| p.contains("\"E\" has no items")),
             "{found:?}"
         );
     }

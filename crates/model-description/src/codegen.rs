@@ -5,7 +5,8 @@
 //! table, and the FMU's binding code matches on the constants. Renaming or removing a variable
 //! in the XML therefore breaks the build of the binding instead of silently drifting.
 
-use crate::{ModelDescription, VariableValue, check};
+use crate::{BaseType, ModelDescription, ValueKind, VariableValue, check};
+use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -16,6 +17,9 @@ pub enum CodegenError {
     Read(#[from] crate::ReadError),
     #[error("{path} has problems:\n  {}", problems.join("\n  "))]
     Problems { path: String, problems: Vec<String> },
+    /// Constructs that are valid FMI 2.0 but that the kit's export layer cannot serve.
+    #[error("{path} uses what the kit's export layer does not support:\n  {}", reasons.join("\n  "))]
+    Unsupported { path: String, reasons: Vec<String> },
     #[error("{path}: variables \"{first}\" and \"{second}\" map to the same constant {constant}")]
     ConstantClash {
         path: String,
@@ -50,6 +54,33 @@ pub fn constant_name(variable_name: &str) -> String {
     name
 }
 
+/// What a description declares that the kit's export layer cannot serve, one sentence each.
+///
+/// - Enumeration variables are refused rather than served as Integers: the export layer checks
+///   a set value against min and max only, so an Integer that names no item would be
+///   accepted, and its variable table has no items to tell the user what the values mean.
+/// - Aliases are refused: the export layer's table maps a value reference to one variable.
+pub fn unsupported(description: &ModelDescription) -> Vec<String> {
+    let mut reasons = Vec::new();
+    let mut seen: HashMap<(ValueKind, u32), &str> = HashMap::new();
+    for variable in &description.model_variables.variables {
+        if variable.base_type() == BaseType::Enumeration {
+            reasons.push(format!(
+                "\"{}\" is an Enumeration; declare an Integer with min and max instead",
+                variable.name
+            ));
+        }
+        let key = (variable.kind(), variable.value_reference);
+        if let Some(first) = seen.insert(key, &variable.name) {
+            reasons.push(format!(
+                "\"{}\" is an alias of \"{first}\" ({} value reference {}); give each variable its own reference",
+                variable.name, key.0, key.1
+            ));
+        }
+    }
+    reasons
+}
+
 /// Generates the Rust source for `description`; `path` names it in errors.
 /// The paths in the output assume the FMU crate depends on `fmi2_export`.
 pub fn generate(description: &ModelDescription, path: &str) -> Result<String, CodegenError> {
@@ -58,6 +89,13 @@ pub fn generate(description: &ModelDescription, path: &str) -> Result<String, Co
         return Err(CodegenError::Problems {
             path: path.to_string(),
             problems,
+        });
+    }
+    let reasons = unsupported(description);
+    if !reasons.is_empty() {
+        return Err(CodegenError::Unsupported {
+            path: path.to_string(),
+            reasons,
         });
     }
     let identifier = description.model_identifier().unwrap_or_default();
@@ -72,7 +110,7 @@ pub fn generate(description: &ModelDescription, path: &str) -> Result<String, Co
     let _ = writeln!(out, "/// The GUID that fmi2Instantiate must be given.");
     let _ = writeln!(out, "pub const GUID: &str = {:?};", description.guid);
 
-    let mut seen: std::collections::HashMap<String, &str> = Default::default();
+    let mut seen: HashMap<String, &str> = Default::default();
     let _ = writeln!(
         out,
         "/// Value references, one constant per variable of the model description."
@@ -275,6 +313,52 @@ pub const FMI2_FUNCTIONS: [&str; 44] = [
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    const WITH_ENUMERATION_AND_ALIAS: &str = r#"<fmiModelDescription fmiVersion="2.0" modelName="M" guid="{1}">
+  <CoSimulation modelIdentifier="M"/>
+  <TypeDefinitions>
+    <SimpleType name="E"><Enumeration><Item name="a" value="1"/></Enumeration></SimpleType>
+  </TypeDefinitions>
+  <ModelVariables>
+    <ScalarVariable name="e" valueReference="0" causality="parameter" variability="fixed"><Enumeration declaredType="E" start="1"/></ScalarVariable>
+    <ScalarVariable name="x" valueReference="0" causality="parameter" variability="fixed"><Real start="1"/></ScalarVariable>
+    <ScalarVariable name="x_alias" valueReference="0"><Real/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure/>
+</fmiModelDescription>"#;
+
+    #[test]
+    fn enumerations_and_aliases_are_refused_with_their_names() {
+        let description = crate::parse(WITH_ENUMERATION_AND_ALIAS, "test").expect("parses");
+        assert_eq!(check::problems(&description), Vec::<String>::new());
+        let error = generate(&description, "M.xml").expect_err("refused");
+        let CodegenError::Unsupported { path, reasons } = &error else {
+            panic!("{error}");
+        };
+        assert_eq!(path, "M.xml");
+        assert_eq!(
+            reasons,
+            &[
+                "\"e\" is an Enumeration; declare an Integer with min and max instead",
+                "\"x_alias\" is an alias of \"x\" (Real value reference 0); give each variable its own reference",
+            ]
+        );
+        assert!(
+            error
+                .to_string()
+                .starts_with("M.xml uses what the kit's export layer does not support:")
+        );
+    }
+
+    #[test]
+    fn the_kits_descriptions_generate() {
+        for identifier in ["SteeringGear", "Mariner", "RcsController"] {
+            let path = crate::contract(identifier);
+            let description = crate::read(&path).unwrap_or_else(|e| panic!("{e}"));
+            let source = generate(&description, identifier).unwrap_or_else(|e| panic!("{e}"));
+            assert!(source.contains(&format!("MODEL_IDENTIFIER: &str = \"{identifier}\"")));
+        }
+    }
 
     #[test]
     fn constant_names_are_valid_rust_identifiers() {

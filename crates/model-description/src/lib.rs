@@ -6,12 +6,17 @@
 //! ([`codegen`]). The packer, the documentation generator and the master's `inspect` command read
 //! the same files with the same code, so the interface cannot drift between them.
 //!
-//! Only the parts of the schema that co-simulation FMUs use are modelled; unknown elements and
-//! attributes are ignored on read.
+//! The reader takes what other tools export too: every base type including Enumeration (with
+//! the items of its declared type), simple types of every kind, units with base-unit exponents
+//! and display-unit offsets, vendor and variable annotations (their content is skipped), alias
+//! variables, state derivatives, and absent optional attributes (the standard's defaults).
+//! Unknown elements and attributes are ignored on read.
 
 pub mod check;
 pub mod codegen;
 pub mod info;
+#[cfg(test)]
+mod read_tests;
 mod types;
 
 pub use types::*;

@@ -35,6 +35,8 @@ pub struct ModelDescription {
     pub log_categories: LogCategories,
     #[serde(rename = "DefaultExperiment", default)]
     pub default_experiment: Option<DefaultExperiment>,
+    #[serde(rename = "VendorAnnotations", default)]
+    pub vendor_annotations: Annotations,
     #[serde(rename = "ModelVariables")]
     pub model_variables: ModelVariables,
     #[serde(rename = "ModelStructure")]
@@ -137,7 +139,9 @@ pub struct TypeDefinitions {
     pub simple_types: Vec<SimpleType>,
 }
 
-/// `<SimpleType>`: only Real types (quantity, unit, display unit) are used here.
+/// `<SimpleType>`: a named type that variables refer to with `declaredType`. Exactly one of
+/// the five options is set in a valid description (the schema's choice); the kit's own FMUs
+/// use Real types only.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 pub struct SimpleType {
     #[serde(rename = "@name")]
@@ -146,6 +150,79 @@ pub struct SimpleType {
     pub description: Option<String>,
     #[serde(rename = "Real", default)]
     pub real: Option<RealAttributes>,
+    #[serde(rename = "Integer", default)]
+    pub integer: Option<IntegerAttributes>,
+    #[serde(rename = "Boolean", default)]
+    pub boolean: Option<EmptyType>,
+    #[serde(rename = "String", default)]
+    pub string: Option<EmptyType>,
+    #[serde(rename = "Enumeration", default)]
+    pub enumeration: Option<EnumerationType>,
+}
+
+impl SimpleType {
+    /// The base type of the simple type; `None` when it has no type element.
+    pub fn base_type(&self) -> Option<BaseType> {
+        if self.real.is_some() {
+            Some(BaseType::Real)
+        } else if self.integer.is_some() {
+            Some(BaseType::Integer)
+        } else if self.boolean.is_some() {
+            Some(BaseType::Boolean)
+        } else if self.string.is_some() {
+            Some(BaseType::String)
+        } else if self.enumeration.is_some() {
+            Some(BaseType::Enumeration)
+        } else {
+            None
+        }
+    }
+}
+
+/// The `<Boolean/>` and `<String/>` elements of a `<SimpleType>`, which have no attributes.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+pub struct EmptyType {}
+
+/// `<Enumeration>` of a `<SimpleType>`: the items that the values of its variables name.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+pub struct EnumerationType {
+    #[serde(rename = "@quantity", default)]
+    pub quantity: Option<String>,
+    #[serde(rename = "Item", default)]
+    pub items: Vec<EnumerationItem>,
+}
+
+impl EnumerationType {
+    /// The item with the given name.
+    pub fn item(&self, name: &str) -> Option<&EnumerationItem> {
+        self.items.iter().find(|item| item.name == name)
+    }
+}
+
+/// `<Item>` of an enumeration type: a name for one integer value.
+#[derive(Debug, Clone, PartialEq, Eq, Deserialize)]
+pub struct EnumerationItem {
+    #[serde(rename = "@name")]
+    pub name: String,
+    #[serde(rename = "@value")]
+    pub value: i32,
+    #[serde(rename = "@description", default)]
+    pub description: Option<String>,
+}
+
+/// `<VendorAnnotations>` of the root and `<Annotations>` of a variable: the names of the tools
+/// that annotate; what a tool writes inside its `<Tool>` element is skipped.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+pub struct Annotations {
+    #[serde(rename = "Tool", default)]
+    pub tools: Vec<ToolAnnotation>,
+}
+
+/// `<Tool name="...">`, with its content skipped.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+pub struct ToolAnnotation {
+    #[serde(rename = "@name")]
+    pub name: String,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
@@ -181,32 +258,161 @@ pub struct ModelVariables {
 }
 
 /// `<ScalarVariable>`.
+///
+/// Read with one optional field per type element, so that unknown children are skipped and a
+/// variable without exactly one type element is refused with its name.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(try_from = "RawScalarVariable")]
 pub struct ScalarVariable {
-    #[serde(rename = "@name")]
     pub name: String,
-    #[serde(rename = "@valueReference")]
     pub value_reference: u32,
-    #[serde(rename = "@description", default)]
     pub description: Option<String>,
-    #[serde(rename = "@causality", default)]
+    /// `local` when the attribute is absent.
     pub causality: Causality,
-    #[serde(rename = "@variability", default)]
+    /// `continuous` when the attribute is absent.
     pub variability: Variability,
-    #[serde(rename = "@initial", default)]
+    /// As written; [`ScalarVariable::initial_or_default`] applies the standard's defaults.
     pub initial: Option<Initial>,
-    #[serde(rename = "$value")]
+    /// The type element. An `<Enumeration>` element is read as [`VariableValue::Integer`]
+    /// with [`IntegerAttributes::enumeration`] set (see [`ValueKind`]).
     pub value: VariableValue,
+    /// The `<Annotations>` child (empty when there is none).
+    pub annotations: Annotations,
+}
+
+/// The XML shape of `<ScalarVariable>`: one optional field per type element.
+#[derive(Deserialize)]
+struct RawScalarVariable {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@description", default)]
+    description: Option<String>,
+    #[serde(rename = "@causality", default)]
+    causality: Causality,
+    #[serde(rename = "@variability", default)]
+    variability: Variability,
+    #[serde(rename = "@initial", default)]
+    initial: Option<Initial>,
+    #[serde(rename = "Real", default)]
+    real: Option<RealAttributes>,
+    #[serde(rename = "Integer", default)]
+    integer: Option<IntegerAttributes>,
+    #[serde(rename = "Boolean", default)]
+    boolean: Option<BooleanAttributes>,
+    #[serde(rename = "String", default)]
+    string: Option<StringAttributes>,
+    #[serde(rename = "Enumeration", default)]
+    enumeration: Option<EnumerationAttributes>,
+    #[serde(rename = "Annotations", default)]
+    annotations: Annotations,
+}
+
+/// The `<Enumeration>` element of a variable, where `declaredType` is required.
+#[derive(Deserialize)]
+struct EnumerationAttributes {
+    #[serde(rename = "@declaredType")]
+    declared_type: String,
+    #[serde(rename = "@quantity", default)]
+    quantity: Option<String>,
+    #[serde(rename = "@min", default)]
+    min: Option<i32>,
+    #[serde(rename = "@max", default)]
+    max: Option<i32>,
+    #[serde(rename = "@start", default)]
+    start: Option<i32>,
+}
+
+impl TryFrom<RawScalarVariable> for ScalarVariable {
+    type Error = String;
+
+    fn try_from(raw: RawScalarVariable) -> Result<Self, Self::Error> {
+        let mut values = Vec::with_capacity(1);
+        values.extend(raw.real.map(VariableValue::Real));
+        values.extend(raw.integer.map(VariableValue::Integer));
+        values.extend(raw.boolean.map(VariableValue::Boolean));
+        values.extend(raw.string.map(VariableValue::String));
+        values.extend(raw.enumeration.map(|e| {
+            VariableValue::Integer(IntegerAttributes {
+                declared_type: Some(e.declared_type),
+                quantity: e.quantity,
+                min: e.min,
+                max: e.max,
+                start: e.start,
+                enumeration: true,
+            })
+        }));
+        if values.len() != 1 {
+            return Err(format!(
+                "variable \"{}\" has {} type elements (Real, Integer, Boolean, String or \
+                 Enumeration), it needs exactly one",
+                raw.name,
+                values.len()
+            ));
+        }
+        Ok(ScalarVariable {
+            name: raw.name,
+            value_reference: raw.value_reference,
+            description: raw.description,
+            causality: raw.causality,
+            variability: raw.variability,
+            initial: raw.initial,
+            value: values.remove(0),
+            annotations: raw.annotations,
+        })
+    }
 }
 
 impl ScalarVariable {
-    /// The base type of the variable.
+    /// The kind of the variable at the C interface: which fmi2Get/fmi2Set functions carry it
+    /// and which value-reference space it is in. An Enumeration is [`ValueKind::Integer`].
     pub fn kind(&self) -> ValueKind {
         match self.value {
             VariableValue::Real(_) => ValueKind::Real,
             VariableValue::Integer(_) => ValueKind::Integer,
             VariableValue::Boolean(_) => ValueKind::Boolean,
             VariableValue::String(_) => ValueKind::String,
+        }
+    }
+
+    /// The base type of the variable, as its type element names it.
+    pub fn base_type(&self) -> BaseType {
+        match &self.value {
+            VariableValue::Real(_) => BaseType::Real,
+            VariableValue::Integer(i) if i.enumeration => BaseType::Enumeration,
+            VariableValue::Integer(_) => BaseType::Integer,
+            VariableValue::Boolean(_) => BaseType::Boolean,
+            VariableValue::String(_) => BaseType::String,
+        }
+    }
+
+    /// `declaredType` of the type element: the name of a `<SimpleType>`. Always present on an
+    /// Enumeration.
+    pub fn declared_type(&self) -> Option<&str> {
+        match &self.value {
+            VariableValue::Real(r) => r.declared_type.as_deref(),
+            VariableValue::Integer(i) => i.declared_type.as_deref(),
+            VariableValue::Boolean(b) => b.declared_type.as_deref(),
+            VariableValue::String(s) => s.declared_type.as_deref(),
+        }
+    }
+
+    /// `initial` as written, or the default FMI 2.0 gives the combination of causality and
+    /// variability (section 2.2.7); `None` where no `initial` applies (inputs, the independent
+    /// variable) or the combination is not allowed.
+    pub fn initial_or_default(&self) -> Option<Initial> {
+        if self.initial.is_some() {
+            return self.initial;
+        }
+        use Causality as C;
+        use Variability as V;
+        match (self.variability, self.causality) {
+            (V::Constant, C::Output | C::Local) => Some(Initial::Exact),
+            (V::Fixed | V::Tunable, C::Parameter) => Some(Initial::Exact),
+            (V::Fixed | V::Tunable, C::CalculatedParameter | C::Local) => Some(Initial::Calculated),
+            (V::Discrete | V::Continuous, C::Output | C::Local) => Some(Initial::Calculated),
+            _ => None,
         }
     }
 
@@ -238,11 +444,41 @@ impl ScalarVariable {
 impl ModelDescription {
     /// The Real attributes of a `<SimpleType>` by name.
     pub fn declared_type(&self, name: &str) -> Option<&RealAttributes> {
+        self.simple_type(name).and_then(|t| t.real.as_ref())
+    }
+
+    /// The `<SimpleType>` with the given name.
+    pub fn simple_type(&self, name: &str) -> Option<&SimpleType> {
         self.type_definitions
             .simple_types
             .iter()
             .find(|t| t.name == name)
-            .and_then(|t| t.real.as_ref())
+    }
+
+    /// The items of an Enumeration variable's declared type; `None` when the variable is not
+    /// an Enumeration or its declaredType names no enumeration type.
+    pub fn enumeration_items(&self, variable: &ScalarVariable) -> Option<&[EnumerationItem]> {
+        if variable.base_type() != BaseType::Enumeration {
+            return None;
+        }
+        self.simple_type(variable.declared_type()?)?
+            .enumeration
+            .as_ref()
+            .map(|e| e.items.as_slice())
+    }
+
+    /// The other variables that share `variable`'s value reference and kind: its aliases, which
+    /// FMI 2.0 allows (they name one value). In declaration order, without `variable` itself.
+    pub fn aliases_of<'a>(&'a self, variable: &ScalarVariable) -> Vec<&'a ScalarVariable> {
+        self.model_variables
+            .variables
+            .iter()
+            .filter(|v| {
+                v.kind() == variable.kind()
+                    && v.value_reference == variable.value_reference
+                    && v.name != variable.name
+            })
+            .collect()
     }
 
     /// The variable with the given name.
@@ -261,7 +497,10 @@ impl ModelDescription {
     }
 }
 
-/// The base type of a variable.
+/// The kind of a variable at the C interface: the family of fmi2Get/fmi2Set functions and the
+/// value-reference space. FMI 2.0 gets and sets Enumerations with fmi2GetInteger and
+/// fmi2SetInteger and counts them with the Integers when value references must be unique, so an
+/// Enumeration variable is of kind `Integer`; [`BaseType`] tells the two apart.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum ValueKind {
     Real,
@@ -296,10 +535,45 @@ impl std::fmt::Display for ValueKind {
     }
 }
 
-/// The typed element inside a `<ScalarVariable>`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+/// The base type of a variable or simple type: the name of its type element.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum BaseType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+    Enumeration,
+}
+
+impl BaseType {
+    /// The kind at the C interface (an Enumeration travels as an Integer).
+    pub fn value_kind(self) -> ValueKind {
+        match self {
+            BaseType::Real => ValueKind::Real,
+            BaseType::Integer | BaseType::Enumeration => ValueKind::Integer,
+            BaseType::Boolean => ValueKind::Boolean,
+            BaseType::String => ValueKind::String,
+        }
+    }
+}
+
+impl std::fmt::Display for BaseType {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            BaseType::Real => "Real",
+            BaseType::Integer => "Integer",
+            BaseType::Boolean => "Boolean",
+            BaseType::String => "String",
+            BaseType::Enumeration => "Enumeration",
+        })
+    }
+}
+
+/// The typed element inside a `<ScalarVariable>`, by kind (see [`ValueKind`]).
+#[derive(Debug, Clone, PartialEq)]
 pub enum VariableValue {
     Real(RealAttributes),
+    /// An `<Integer>` or an `<Enumeration>` element.
     Integer(IntegerAttributes),
     Boolean(BooleanAttributes),
     String(StringAttributes),
@@ -315,38 +589,58 @@ pub struct RealAttributes {
     pub unit: Option<String>,
     #[serde(rename = "@displayUnit", default)]
     pub display_unit: Option<String>,
+    #[serde(rename = "@relativeQuantity", default)]
+    pub relative_quantity: bool,
     #[serde(rename = "@min", default)]
     pub min: Option<f64>,
     #[serde(rename = "@max", default)]
     pub max: Option<f64>,
     #[serde(rename = "@nominal", default)]
     pub nominal: Option<f64>,
+    #[serde(rename = "@unbounded", default)]
+    pub unbounded: bool,
     #[serde(rename = "@start", default)]
     pub start: Option<f64>,
+    /// The 1-based index in ModelVariables of the state this variable is the derivative of.
     #[serde(rename = "@derivative", default)]
     pub derivative: Option<u32>,
+    /// Whether the FMU may reinitialise this state at an event.
+    #[serde(rename = "@reinit", default)]
+    pub reinit: bool,
 }
 
+/// The attributes of an `<Integer>` element, and of an `<Enumeration>` element, which has the
+/// same ones (with `declaredType` required).
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
 pub struct IntegerAttributes {
     #[serde(rename = "@declaredType", default)]
     pub declared_type: Option<String>,
+    #[serde(rename = "@quantity", default)]
+    pub quantity: Option<String>,
     #[serde(rename = "@min", default)]
     pub min: Option<i32>,
     #[serde(rename = "@max", default)]
     pub max: Option<i32>,
     #[serde(rename = "@start", default)]
     pub start: Option<i32>,
+    /// `true` when the element is `<Enumeration>`: the values are those of the items of the
+    /// declared type ([`ModelDescription::enumeration_items`]).
+    #[serde(skip)]
+    pub enumeration: bool,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
 pub struct BooleanAttributes {
+    #[serde(rename = "@declaredType", default)]
+    pub declared_type: Option<String>,
     #[serde(rename = "@start", default)]
     pub start: Option<bool>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
 pub struct StringAttributes {
+    #[serde(rename = "@declaredType", default)]
+    pub declared_type: Option<String>,
     #[serde(rename = "@start", default)]
     pub start: Option<String>,
 }
@@ -444,6 +738,8 @@ pub struct Unknown {
     pub index: usize,
     #[serde(rename = "@dependencies", default)]
     pub dependencies: Option<String>,
+    #[serde(rename = "@dependenciesKind", default)]
+    pub dependencies_kind: Option<String>,
 }
 
 impl Unknown {
