@@ -1,11 +1,15 @@
 //! Build tasks of the kit.
 //!
-//! - `cargo xtask package [--debug]`: builds the FMU libraries and writes `target/fmu/<Id>.fmu`;
+//! - `cargo xtask package [--debug]`: builds the FMU libraries and writes `target/fmu/<Id>.fmu`,
+//!   then the foreign test FMUs `target/fixtures/<Id>.fmu` (C, see `cargo xtask fixtures`);
+//! - `cargo xtask fixtures`: compiles the foreign test FMUs of tests/ with the C compiler and
+//!   packs `target/fixtures/<Id>.fmu`;
 //! - `cargo xtask inputs`: rewrites the checked-in input signals of the reference experiments;
 //! - `cargo xtask manoeuvres`: IMO manoeuvres of the Mariner through its FMU;
 //! - `cargo xtask plot-fig8 RESULT.csv OUT.png`: the paper's Fig. 8 panels from a result file.
 
 mod docs;
+mod fixtures;
 mod fmus;
 mod manoeuvres;
 mod reference;
@@ -24,7 +28,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Build the FMU libraries and pack target/fmu/<ModelIdentifier>.fmu.
+    /// Build the FMU libraries and pack target/fmu/<ModelIdentifier>.fmu; with no FMU named,
+    /// also the foreign test FMUs (target/fixtures/<ModelIdentifier>.fmu).
     Package {
         /// Pack the debug build instead of the release build.
         #[arg(long)]
@@ -32,6 +37,8 @@ enum Command {
         /// Only these FMUs (model identifiers); all by default.
         only: Vec<String>,
     },
+    /// Compile the foreign test FMUs (C) and pack target/fixtures/<ModelIdentifier>.fmu.
+    Fixtures,
     /// Pack each experiment of experiments/ as target/ssp/<name>.ssp with its FMUs.
     Ssp,
     /// Rewrite the checked-in input signals of the reference experiments.
@@ -59,7 +66,14 @@ pub fn workspace_root() -> PathBuf {
 
 fn main() -> Result<()> {
     match Cli::parse().command {
-        Command::Package { debug, only } => fmus::package(debug, &only),
+        Command::Package { debug, only } => {
+            fmus::package(debug, &only)?;
+            if only.is_empty() {
+                fixtures::package()?;
+            }
+            Ok(())
+        }
+        Command::Fixtures => fixtures::package(),
         Command::Inputs => reference::write_inputs(),
         Command::Ssp => ssp::pack_all(),
         Command::Manoeuvres { out, json } => manoeuvres::run(&out, json.as_deref()),

@@ -2,6 +2,7 @@
 //! annotations, aliases, state derivatives, absent optional attributes, unknown XML.
 
 use crate::*;
+use std::path::Path;
 
 /// The root element around `body`.
 fn description(body: &str) -> String {
@@ -535,4 +536,26 @@ fn a_variable_needs_exactly_one_type_element() {
     );
     let message = read_err(&two);
     assert!(message.contains("\"two\" has 2 type elements"), "{message}");
+}
+#[test]
+fn the_foreign_fixture_reads_and_has_no_problems() {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/foreign-fmu/modelDescription.xml");
+    let d = read(&path).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(check::problems(&d), Vec::<String>::new());
+    let bases: std::collections::BTreeSet<BaseType> = d
+        .model_variables
+        .variables
+        .iter()
+        .map(ScalarVariable::base_type)
+        .collect();
+    assert_eq!(bases.len(), 5, "every base type: {bases:?}");
+    let mode = d.variable("mode").expect("mode");
+    let items = d.enumeration_items(mode).expect("items of mode");
+    assert!(items.iter().any(|i| i.name == "invert"), "{items:?}");
+    let y = d.variable("y").expect("y");
+    assert_eq!(d.aliases_of(y).len(), 1);
+    // The kit's code generator refuses what its export layer cannot serve.
+    let error = codegen::generate(&d, "fixture").expect_err("refused");
+    assert!(error.to_string().contains("Enumeration"), "{error}");
 }
