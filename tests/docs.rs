@@ -38,11 +38,7 @@ const GENERATED: &[&str] = &["out", "target", ".venv", ".git"];
 
 /// Paths the chapters describe that parallel branches add. Each entry is removed once its path
 /// exists here (the test says so), so the list cannot outlive its reason.
-const PENDING: &[&str] = &[
-    "crates/closed-loop",
-    "crates/model-params",
-    "tests/foreign-fmu",
-];
+const PENDING: &[&str] = &["crates/closed-loop", "crates/model-params"];
 
 /// The longest the README may grow before it is a wall again.
 const FRONT_PAGE_LINES: usize = 250;

@@ -106,9 +106,7 @@ impl Sweep {
         }
         let mut axes: Vec<Axis> = Vec::new();
         for raw_axis in raw.axes {
-            let axis = raw_axis
-                .checked(&axes)
-                .map_err(&invalid)?;
+            let axis = raw_axis.checked(&axes).map_err(&invalid)?;
             axes.push(axis);
         }
         let count = axes
