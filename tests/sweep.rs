@@ -218,9 +218,14 @@ fn names_the_system_does_not_have_are_refused_before_anything_runs() {
         ("rudder.f1", "[1]", "no component named \"rudder\""),
         ("ship.psi", "[1]", "not a parameter or an input"),
         (
+            "rcs.compensator_on",
+            "[1]",
+            "does not fit the Boolean variable",
+        ),
+        (
             "rcs.compensator",
             "[1.5]",
-            "does not fit the Integer variable",
+            "1.5 is not a whole number within the 32 bits of an Integer variable",
         ),
     ];
     for (variable, values, expected) in cases {

@@ -1,12 +1,35 @@
 //! The sweep file as serde reads it, and its checks.
 
 use super::{
-    Axis, HeatMapSpec, Level, METRICS, Reduce, Scalar, Sweep, SweepError, axis_names, metric_index,
+    Axis, HeatMapSpec, Level, METRICS, Reduce, Sweep, SweepError, axis_names, metric_index,
 };
 use cosim::execution::Algorithm;
+use cosim::slave::Value;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+
+/// A value as the sweep file writes it; it becomes a [`Value`] (a whole number an Integer when
+/// it fits 32 bits), and the variable's type decides the rest by the one set of rules.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+enum RawValue {
+    Boolean(bool),
+    Integer(i64),
+    Real(f64),
+    Text(String),
+}
+
+impl RawValue {
+    fn value(&self) -> Value {
+        match self {
+            RawValue::Boolean(b) => Value::Boolean(*b),
+            RawValue::Integer(i) => Value::from_i64(*i),
+            RawValue::Real(r) => Value::Real(*r),
+            RawValue::Text(t) => Value::String(t.clone()),
+        }
+    }
+}
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -17,7 +40,7 @@ struct RawSweep {
     algorithm: Option<String>,
     scenario: Option<PathBuf>,
     #[serde(default)]
-    set: BTreeMap<String, Scalar>,
+    set: BTreeMap<String, RawValue>,
     axes: Vec<RawAxis>,
     heatmap: Option<RawHeatMap>,
 }
@@ -36,7 +59,7 @@ struct RawAxis {
 #[serde(deny_unknown_fields)]
 struct RawLevel {
     label: String,
-    set: BTreeMap<String, Scalar>,
+    set: BTreeMap<String, RawValue>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -132,7 +155,11 @@ impl Sweep {
             step,
             algorithm,
             scenario: raw.scenario.map(|s| base.join(s)),
-            fixed: raw.set.into_iter().collect(),
+            fixed: raw
+                .set
+                .iter()
+                .map(|(k, v)| (k.clone(), v.value()))
+                .collect(),
             axes,
             heat_map,
         })
@@ -167,7 +194,7 @@ impl RawAxis {
                     .iter()
                     .map(|&v| Level {
                         label: v.to_string(),
-                        set: vec![(parameter.clone(), Scalar::Real(v * factor))],
+                        set: vec![(parameter.clone(), Value::Real(v * factor))],
                     })
                     .collect::<Vec<_>>()
             }
@@ -181,7 +208,7 @@ impl RawAxis {
                     .iter()
                     .map(|l| Level {
                         label: l.label.clone(),
-                        set: l.set.iter().map(|(k, v)| (k.clone(), v.clone())).collect(),
+                        set: l.set.iter().map(|(k, v)| (k.clone(), v.value())).collect(),
                     })
                     .collect()
             }

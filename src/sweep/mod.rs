@@ -38,8 +38,8 @@ pub use output::{draw_heat_map, heat_map_values, write_csv};
 pub use run::{Row, RunError, run};
 
 use cosim::execution::{Algorithm, ExecutionError};
+use cosim::slave::Value;
 use rcs::Metrics;
-use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
 /// Why a sweep could not be read or run.
@@ -68,22 +68,12 @@ pub enum SweepError {
     },
 }
 
-/// A value as the sweep file writes it.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(untagged)]
-pub enum Scalar {
-    Boolean(bool),
-    Integer(i64),
-    Real(f64),
-    Text(String),
-}
-
 /// One level of an axis: its label in the CSV and the variables it sets.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Level {
     pub label: String,
     /// (component.variable, value) in SI.
-    pub set: Vec<(String, Scalar)>,
+    pub set: Vec<(String, Value)>,
 }
 
 /// One swept quantity.
@@ -120,7 +110,7 @@ pub struct Sweep {
     pub step: f64,
     pub algorithm: Option<Algorithm>,
     pub scenario: Option<PathBuf>,
-    fixed: Vec<(String, Scalar)>,
+    fixed: Vec<(String, Value)>,
     pub axes: Vec<Axis>,
     pub heat_map: Option<HeatMapSpec>,
 }
@@ -152,15 +142,6 @@ pub const METRICS: [(&str, MetricOf); 12] = [
 
 fn metric_index(name: &str) -> Option<usize> {
     METRICS.iter().position(|(n, _)| *n == name)
-}
-
-fn scalar_text(value: &Scalar) -> String {
-    match value {
-        Scalar::Boolean(b) => b.to_string(),
-        Scalar::Integer(i) => i.to_string(),
-        Scalar::Real(r) => r.to_string(),
-        Scalar::Text(t) => t.clone(),
-    }
 }
 
 impl Sweep {

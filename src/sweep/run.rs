@@ -1,31 +1,14 @@
 //! Running the scenarios of a sweep on a pool of threads, one loaded system per thread.
 
-use super::{Scalar, Sweep, SweepError, scalar_text};
+use super::{Sweep, SweepError};
 use crate::experiments::CLOSED_LOOP_VARIABLES;
 use cosim::Simulation;
 use cosim::execution::{self, Binding, Execution, ExecutionError, Probe, ProbeReader};
 use cosim::slave::Value;
-use model_description::{Causality, ValueKind};
 use rcs::{LoopSample, MetricOptions, Metrics};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
-
-/// A value converted to the kind of its variable.
-fn value_for(value: &Scalar, kind: ValueKind) -> Option<Value> {
-    Some(match (value, kind) {
-        (Scalar::Real(r), ValueKind::Real) => Value::Real(*r),
-        (Scalar::Integer(i), ValueKind::Real) => Value::Real(*i as f64),
-        (Scalar::Integer(i), ValueKind::Integer) => Value::Integer(i32::try_from(*i).ok()?),
-        (Scalar::Real(r), ValueKind::Integer) if r.fract() == 0.0 && r.abs() < 2e9 => {
-            Value::Integer(*r as i32)
-        }
-        (Scalar::Boolean(b), ValueKind::Boolean) => Value::Boolean(*b),
-        (Scalar::Integer(i @ (0 | 1)), ValueKind::Boolean) => Value::Boolean(*i == 1),
-        (Scalar::Text(t), ValueKind::String) => Value::String(t.clone()),
-        _ => return None,
-    })
-}
 
 /// The sweep's assignments resolved against the loaded system.
 #[derive(Debug, Clone)]
@@ -36,33 +19,10 @@ struct Resolved {
 }
 
 fn resolve(sweep: &Sweep, simulation: &Simulation) -> Result<Resolved, SweepError> {
-    let one = |path: &str, value: &Scalar, context: &str| -> Result<Binding, SweepError> {
-        let fail = |message: String| sweep.error(format!("{context}: {message}"));
-        let (component, name) = path
-            .split_once('.')
-            .ok_or_else(|| fail(format!("\"{path}\" is not of the form component.variable")))?;
-        let probe = simulation
-            .probe(path)
-            .map_err(|e| fail(format!("\"{component}\": {e}")))?;
-        let variable = probe.variable;
-        if !matches!(variable.causality, Causality::Parameter | Causality::Input) {
-            return Err(fail(format!(
-                "{component}.{name} is {:?}, not a parameter or an input",
-                variable.causality
-            )));
-        }
-        let value = value_for(value, variable.kind).ok_or_else(|| {
-            fail(format!(
-                "{} does not fit the {} variable {component}.{name}",
-                scalar_text(value),
-                variable.kind
-            ))
-        })?;
-        Ok(Binding {
-            slave: probe.slave,
-            variable,
-            value,
-        })
+    let one = |path: &str, value: &Value, context: &str| -> Result<Binding, SweepError> {
+        simulation
+            .binding(path, value.clone())
+            .map_err(|e| sweep.error(format!("{context}: {e}")))
     };
     let fixed = sweep
         .fixed

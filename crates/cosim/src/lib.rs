@@ -20,3 +20,4 @@ pub mod ssp;
 pub mod timeseries;
 
 pub use simulation::{Run, Simulation};
+pub use slave::Value;

@@ -8,9 +8,13 @@ use fmi::CS;
 use fmi::fmi2::Fmi2Error;
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, Instance};
-use model_description::{Causality, ModelDescription, ValueKind, Variability};
+use model_description::{
+    BaseType, Causality, CoercionError, EnumerationItem, ModelDescription, ScalarVariable,
+    ValueKind, Variability,
+};
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Why an FMU could not be loaded or driven.
@@ -131,44 +135,57 @@ pub fn print_fmu_messages(print: bool) {
     PRINT_FMU_MESSAGES.store(print, Ordering::Relaxed);
 }
 
-/// A typed value of an FMU variable.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Value {
-    Real(f64),
-    Integer(i32),
-    Boolean(bool),
-    String(String),
-}
-
-impl Value {
-    pub fn kind(&self) -> ValueKind {
-        match self {
-            Value::Real(_) => ValueKind::Real,
-            Value::Integer(_) => ValueKind::Integer,
-            Value::Boolean(_) => ValueKind::Boolean,
-            Value::String(_) => ValueKind::String,
-        }
-    }
-
-    /// The value as a number (Booleans 0/1), for results and plots.
-    pub fn as_f64(&self) -> f64 {
-        match self {
-            Value::Real(v) => *v,
-            Value::Integer(v) => f64::from(*v),
-            Value::Boolean(v) => f64::from(u8::from(*v)),
-            Value::String(_) => f64::NAN,
-        }
-    }
-}
+/// A typed value of an FMU variable: the model-description crate's, with its coercion rules.
+pub use model_description::Value;
 
 /// A variable of a loaded FMU.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VariableRef {
     pub name: String,
     pub value_reference: u32,
+    /// The kind at the C interface (an Enumeration is an Integer there).
     pub kind: ValueKind,
+    /// The declared type, which tells an Enumeration from an Integer.
+    pub base_type: BaseType,
+    /// The items of an Enumeration's type (empty for the other types).
+    pub items: Arc<[EnumerationItem]>,
     pub causality: Causality,
     pub variability: Variability,
+}
+
+impl VariableRef {
+    fn of(variable: &ScalarVariable, description: &ModelDescription) -> Self {
+        VariableRef {
+            name: variable.name.clone(),
+            value_reference: variable.value_reference,
+            kind: variable.kind(),
+            base_type: variable.base_type(),
+            items: description
+                .enumeration_items(variable)
+                .unwrap_or_default()
+                .into(),
+            causality: variable.causality,
+            variability: variable.variability,
+        }
+    }
+
+    /// The variable's type, as a scenario checks its values against it.
+    pub fn variable_type(&self) -> crate::scenario::VariableType {
+        crate::scenario::VariableType {
+            base_type: self.base_type,
+            items: self.items.clone(),
+        }
+    }
+
+    /// `value` as a value of this variable (see [`model_description::coerce`]).
+    pub fn coerce(&self, value: &Value) -> Result<Value, CoercionError> {
+        model_description::coerce(value, self.base_type, &self.items)
+    }
+}
+
+/// Text as an XML attribute value.
+fn escape(text: &str) -> std::borrow::Cow<'_, str> {
+    quick_xml::escape::escape(text)
 }
 
 /// A loaded FMU (the unpacked archive) from which instances are made.
@@ -190,12 +207,33 @@ impl LoadedFmu {
         if !path.is_file() {
             return Err(fail("no such file".into()));
         }
-        let import: Fmi2Import = fmi::import::from_path(path).map_err(|e| fail(e.to_string()))?;
-        let xml_path = fmi::traits::FmiImport::archive_path(&import).join("modelDescription.xml");
+        let dir = tempfile::Builder::new()
+            .prefix("ship-cosim-fmu-")
+            .tempdir()
+            .map_err(|e| fail(format!("cannot create a temporary folder: {e}")))?;
+        let file = std::fs::File::open(path).map_err(|e| fail(e.to_string()))?;
+        let mut archive = zip::ZipArchive::new(std::io::BufReader::new(file))
+            .map_err(|e| fail(format!("not a readable FMU (zip) archive: {e}")))?;
+        crate::ssp::archive::unpack(&mut archive, path, dir.path())
+            .map_err(|e| fail(e.to_string()))?;
+        let xml_path = dir.path().join("modelDescription.xml");
         let description = model_description::read(&xml_path).map_err(|e| fail(e.to_string()))?;
-        if description.co_simulation.is_none() {
+        let Some(co_simulation) = &description.co_simulation else {
             return Err(fail("the FMU does not support co-simulation".into()));
-        }
+        };
+        // The `fmi` crate parses a model description strictly, refusing what other exporters
+        // write (annotations on variables, unknown attributes); it needs only the identity of
+        // the FMU to load and instantiate it, so it is handed just that. Everything else comes
+        // from this project's reader.
+        let identity = format!(
+            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription fmiVersion=\"2.0\" \
+             modelName=\"{}\" guid=\"{}\"><CoSimulation modelIdentifier=\"{}\"/></fmiModelDescription>\n",
+            escape(&description.model_name),
+            escape(&description.guid),
+            escape(&co_simulation.model_identifier)
+        );
+        let import = <Fmi2Import as fmi::traits::FmiImport>::new(dir, &identity)
+            .map_err(|e| fail(e.to_string()))?;
         Ok(LoadedFmu {
             path: path.to_path_buf(),
             import: std::rc::Rc::new(import),
@@ -213,13 +251,9 @@ impl LoadedFmu {
 
     /// The variable called `name`.
     pub fn variable(&self, name: &str) -> Option<VariableRef> {
-        self.description.variable(name).map(|v| VariableRef {
-            name: v.name.clone(),
-            value_reference: v.value_reference,
-            kind: v.kind(),
-            causality: v.causality,
-            variability: v.variability,
-        })
+        self.description
+            .variable(name)
+            .map(|v| VariableRef::of(v, &self.description))
     }
 
     /// Instantiates the FMU for co-simulation under `instance_name`.
@@ -242,13 +276,7 @@ impl LoadedFmu {
                 .model_variables
                 .variables
                 .iter()
-                .map(|v| VariableRef {
-                    name: v.name.clone(),
-                    value_reference: v.value_reference,
-                    kind: v.kind(),
-                    causality: v.causality,
-                    variability: v.variability,
-                })
+                .map(|v| VariableRef::of(v, &self.description))
                 .collect(),
             time: 0.0,
         })

@@ -18,8 +18,10 @@ pub mod info;
 #[cfg(test)]
 mod read_tests;
 mod types;
+mod value;
 
 pub use types::*;
+pub use value::{CoercionError, Value, coerce};
 
 use std::path::{Path, PathBuf};
 

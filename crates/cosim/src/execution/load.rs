@@ -4,8 +4,7 @@
 use super::transfer::{Connections, Endpoint, Link};
 use super::{Algorithm, Binding, Execution, ExecutionError};
 use crate::slave::{LoadedFmu, Slave, Value, VariableRef};
-use crate::ssp::{self, Connection, SystemStructure};
-use model_description::ValueKind;
+use crate::ssp::{Connection, SystemStructure};
 
 impl Execution {
     /// Loads the FMUs of `structure` (validated first), instantiates them under their
@@ -156,12 +155,9 @@ fn bindings_of(
                     bound.name
                 ))
             })?;
-            let value = convert(value_of(bound.value), variable.kind).ok_or_else(|| {
-                fail(format!(
-                    "the value {:?} does not fit the {} variable \"{}\"",
-                    bound.value, variable.kind, variable.name
-                ))
-            })?;
+            let value = variable
+                .coerce(bound.value)
+                .map_err(|e| fail(format!("\"{}\": {e}", variable.name)))?;
             bindings.push(Binding {
                 slave: index,
                 variable: variable.clone(),
@@ -172,35 +168,13 @@ fn bindings_of(
     Ok(bindings)
 }
 
-pub(crate) fn value_of(value: &ssp::Value) -> Value {
-    match value {
-        ssp::Value::Real(v) => Value::Real(*v),
-        ssp::Value::Integer(v) => Value::Integer(*v as i32),
-        ssp::Value::Boolean(v) => Value::Boolean(*v),
-        ssp::Value::String(v) => Value::String(v.clone()),
-    }
-}
-
-/// A value converted to the variable's type (an SSV `Real` for an Integer variable, say).
-fn convert(value: Value, kind: ValueKind) -> Option<Value> {
-    Some(match (value, kind) {
-        (v, k) if v.kind() == k => v,
-        (Value::Integer(i), ValueKind::Real) => Value::Real(f64::from(i)),
-        (Value::Real(r), ValueKind::Integer) if r.fract() == 0.0 && r.abs() < 2e9 => {
-            Value::Integer(r as i32)
-        }
-        (Value::Integer(i), ValueKind::Boolean) if i == 0 || i == 1 => Value::Boolean(i == 1),
-        (Value::Boolean(b), ValueKind::Integer) => Value::Integer(i32::from(b)),
-        _ => return None,
-    })
-}
-
-/// `value` as a value of `variable`'s type, by the rules of `convert`; `path` names the variable
-/// in the error.
+/// `value` as a value of `variable` (by [`model_description::coerce`]'s rules); `path` names
+/// the variable in the error.
 pub fn conform(value: Value, variable: &VariableRef, path: &str) -> Result<Value, ExecutionError> {
-    convert(value.clone(), variable.kind).ok_or_else(|| ExecutionError::ValueMismatch {
-        path: path.to_string(),
-        value,
-        kind: variable.kind,
-    })
+    variable
+        .coerce(&value)
+        .map_err(|source| ExecutionError::Value {
+            path: path.to_string(),
+            source,
+        })
 }

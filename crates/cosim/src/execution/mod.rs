@@ -72,11 +72,10 @@ pub enum ExecutionError {
     Order(String),
     #[error("{path} is {}, not a parameter or an input", .causality.as_str())]
     NotSettable { path: String, causality: Causality },
-    #[error("{path}: the value {value:?} does not fit the {} variable", .kind)]
-    ValueMismatch {
+    #[error("{path}: {source}")]
+    Value {
         path: String,
-        value: Value,
-        kind: model_description::ValueKind,
+        source: model_description::CoercionError,
     },
 }
 

@@ -177,7 +177,7 @@ impl ScenarioEvents {
             if matches!(v.causality, Causality::Local | Causality::Independent) {
                 return None;
             }
-            Some(v.kind)
+            Some(v.variable_type())
         };
         scenario.validate_against(lookup)?;
         let mut events = Vec::new();
@@ -234,7 +234,7 @@ impl Manipulator for ScenarioEvents {
                 event.action.name()
             );
             let modifier = match &event.action {
-                Action::Override(value) => Some(Modifier::Override(super::load::value_of(value))),
+                Action::Override(value) => Some(Modifier::Override(value.clone())),
                 Action::Bias(bias) => Some(Modifier::Bias(*bias)),
                 Action::Reset => None,
             };

@@ -68,13 +68,20 @@ impl Format {
     }
 }
 
-/// The type of a model variable, as the master reports it to
-/// [`Scenario::validate_against`]: the model description's own.
-pub use model_description::ValueKind as VariableKind;
+/// A value as written in the file (the model description's [`Value`](model_description::Value),
+/// as an SSP parameter value); after [`Scenario::validate_against`] an override's value has the
+/// kind of its variable.
+pub use model_description::Value;
+use model_description::{BaseType, CoercionError, EnumerationItem};
+use std::sync::Arc;
 
-/// A value as written in the file (the same type as an SSP parameter value); after
-/// [`Scenario::validate_against`] an override's value has the kind of its variable.
-pub use crate::ssp::Value;
+/// What [`Scenario::validate_against`] needs to know of a variable: its type, and the items of
+/// an Enumeration's type (by whose names an override may give its value).
+#[derive(Debug, Clone, PartialEq)]
+pub struct VariableType {
+    pub base_type: BaseType,
+    pub items: Arc<[EnumerationItem]>,
+}
 
 /// What an event does to its variable.
 #[derive(Debug, Clone, PartialEq)]
@@ -180,12 +187,10 @@ pub enum EventProblem {
     AfterEnd { end: f64 },
     #[error("the system has no such model, or the model no such variable")]
     UnknownVariable,
-    #[error("the value {value} does not fit the {kind} variable")]
-    ValueMismatch { kind: VariableKind, value: Value },
-    #[error("the value {0} is out of range for a 32-bit Integer variable")]
-    IntegerOutOfRange(i64),
+    #[error(transparent)]
+    Value(CoercionError),
     #[error("a bias applies to Real variables only, and this one is {0}")]
-    BiasOnNonReal(VariableKind),
+    BiasOnNonReal(BaseType),
 }
 
 /// Every problem [`Scenario::validate_against`] found, in file order.
@@ -312,7 +317,7 @@ impl Scenario {
                 ("bias", Some(Value::Real(value))) => {
                     return fail(EventProblem::NonFiniteValue(value));
                 }
-                ("bias", Some(Value::Integer(value))) => Action::Bias(value as f64),
+                ("bias", Some(Value::Integer(value))) => Action::Bias(f64::from(value)),
                 ("bias", Some(other)) => return fail(EventProblem::NonNumericBias(other)),
                 (unknown, _) => return fail(EventProblem::UnknownAction(unknown.to_string())),
             };
@@ -344,28 +349,31 @@ impl Scenario {
     /// change inputs, parameters, outputs and calculated parameters; a master that follows it
     /// answers `None` for local and independent variables.)
     ///
-    /// An override's value must fit the kind: a number for Real (an integer literal is
-    /// converted, so `"value": 1` overrides a Real with 1.0), an integer within 32 bits for
-    /// Integer, `true`/`false` for Boolean, a string for String. A bias needs a Real variable.
-    /// On success every override value has the kind of its variable. All problems are
+    /// An override's value must fit its variable by the rules of
+    /// [`model_description::coerce`] (an Integer for a Real is converted, so `"value": 1`
+    /// overrides a Real with 1.0; a whole number for an Integer; an item's name or value for an
+    /// Enumeration; `true`/`false` for a Boolean; a string for a String). A bias needs a Real
+    /// variable. On success every override value has the kind of its variable. All problems are
     /// reported, in file order.
     pub fn validate_against(
         &mut self,
-        lookup: impl Fn(&str, &str) -> Option<VariableKind>,
+        lookup: impl Fn(&str, &str) -> Option<VariableType>,
     ) -> Result<(), ScenarioErrors> {
         let mut problems = Vec::new();
         for (position, event) in self.events.iter_mut().enumerate() {
-            let Some(kind) = lookup(&event.model, &event.variable) else {
+            let Some(variable) = lookup(&event.model, &event.variable) else {
                 problems.push((position, EventProblem::UnknownVariable));
                 continue;
             };
             match &mut event.action {
-                Action::Override(value) => match conform(value, kind) {
-                    Ok(conformed) => *value = conformed,
-                    Err(problem) => problems.push((position, problem)),
-                },
-                Action::Bias(_) if kind != VariableKind::Real => {
-                    problems.push((position, EventProblem::BiasOnNonReal(kind)));
+                Action::Override(value) => {
+                    match model_description::coerce(value, variable.base_type, &variable.items) {
+                        Ok(conformed) => *value = conformed,
+                        Err(error) => problems.push((position, EventProblem::Value(error))),
+                    }
+                }
+                Action::Bias(_) if variable.base_type != BaseType::Real => {
+                    problems.push((position, EventProblem::BiasOnNonReal(variable.base_type)));
                 }
                 Action::Bias(_) | Action::Reset => {}
             }
@@ -415,27 +423,6 @@ impl Scenario {
             variable,
             problem,
         }))
-    }
-}
-
-/// `value` as a value of `kind`, or why it cannot be one.
-fn conform(value: &Value, kind: VariableKind) -> Result<Value, EventProblem> {
-    match (kind, value) {
-        (VariableKind::Real, Value::Real(_))
-        | (VariableKind::Boolean, Value::Boolean(_))
-        | (VariableKind::String, Value::String(_)) => Ok(value.clone()),
-        (VariableKind::Real, Value::Integer(integer)) => Ok(Value::Real(*integer as f64)),
-        (VariableKind::Integer, Value::Integer(integer)) => {
-            if i32::try_from(*integer).is_ok() {
-                Ok(value.clone())
-            } else {
-                Err(EventProblem::IntegerOutOfRange(*integer))
-            }
-        }
-        _ => Err(EventProblem::ValueMismatch {
-            kind,
-            value: value.clone(),
-        }),
     }
 }
 
@@ -514,13 +501,11 @@ impl<'de> Visitor<'de> for ValueVisitor {
     }
 
     fn visit_i64<E: de::Error>(self, value: i64) -> Result<Value, E> {
-        Ok(Value::Integer(value))
+        Ok(Value::from_i64(value))
     }
 
     fn visit_u64<E: de::Error>(self, value: u64) -> Result<Value, E> {
-        i64::try_from(value)
-            .map(Value::Integer)
-            .map_err(|_| E::invalid_value(de::Unexpected::Unsigned(value), &self))
+        Ok(i64::try_from(value).map_or(Value::Real(value as f64), Value::from_i64))
     }
 
     fn visit_f64<E: de::Error>(self, value: f64) -> Result<Value, E> {
@@ -709,15 +694,32 @@ mod tests {
     }
 
     /// The variables of the ship steering system, as the master would report them.
-    fn ship_variables(model: &str, variable: &str) -> Option<VariableKind> {
-        match (model, variable) {
-            ("gear", "f1" | "f2" | "K1") => Some(VariableKind::Real),
-            ("gear", "relay_convention" | "relay_state") => Some(VariableKind::Integer),
-            ("ship", "internal_rudder") => Some(VariableKind::Boolean),
-            ("rcs", "psi_d") => Some(VariableKind::Real),
-            ("rcs", "mode") => Some(VariableKind::String),
-            _ => None,
-        }
+    fn ship_variables(model: &str, variable: &str) -> Option<VariableType> {
+        let base_type = match (model, variable) {
+            ("gear", "f1" | "f2" | "K1") => BaseType::Real,
+            ("gear", "relay_convention" | "relay_state") => BaseType::Integer,
+            ("ship", "internal_rudder") => BaseType::Boolean,
+            ("rcs", "psi_d") => BaseType::Real,
+            ("rcs", "mode") => BaseType::String,
+            ("rcs", "response") => BaseType::Enumeration,
+            _ => return None,
+        };
+        let items = match base_type {
+            BaseType::Enumeration => ["lag", "instant"]
+                .iter()
+                .zip(1..)
+                .map(|(name, value)| EnumerationItem {
+                    name: name.to_string(),
+                    value,
+                    description: None,
+                })
+                .collect(),
+            _ => Vec::new(),
+        };
+        Some(VariableType {
+            base_type,
+            items: items.into(),
+        })
     }
 
     fn expected_events() -> Vec<Event> {
@@ -960,7 +962,9 @@ mod tests {
             { "time": 1, "model": "gear", "variable": "f1", "value": 1 },
             { "time": 2, "model": "gear", "variable": "relay_convention", "value": 2 },
             { "time": 3, "model": "ship", "variable": "internal_rudder", "value": false },
-            { "time": 4, "model": "rcs", "variable": "mode", "value": "manual" } ] }"#;
+            { "time": 4, "model": "rcs", "variable": "mode", "value": "manual" },
+            { "time": 5, "model": "rcs", "variable": "response", "value": "instant" },
+            { "time": 6, "model": "gear", "variable": "relay_convention", "value": 1.0 } ] }"#;
         let mut scenario = json(text).unwrap();
         scenario.validate_against(ship_variables).unwrap();
         let values: Vec<&Action> = scenario.events.iter().map(|e| &e.action).collect();
@@ -971,6 +975,8 @@ mod tests {
                 &Action::Override(Value::Integer(2)),
                 &Action::Override(Value::Boolean(false)),
                 &Action::Override(Value::String("manual".into())),
+                &Action::Override(Value::Integer(2)),
+                &Action::Override(Value::Integer(1)),
             ]
         );
 
@@ -979,7 +985,8 @@ mod tests {
             { "time": 2, "model": "gear", "variable": "relay_convention", "value": 2.5 },
             { "time": 3, "model": "ship", "variable": "internal_rudder", "value": 1 },
             { "time": 4, "model": "gear", "variable": "relay_convention", "value": 3000000000 },
-            { "time": 0.5, "model": "rcs", "variable": "mode", "value": 7 } ] }"#;
+            { "time": 0.5, "model": "rcs", "variable": "mode", "value": 7 },
+            { "time": 6, "model": "rcs", "variable": "response", "value": "reverse" } ] }"#;
         let mut scenario = json(text).unwrap();
         let errors = scenario.validate_against(ship_variables).unwrap_err().0;
         let found: Vec<(EventProblem, usize, Option<usize>)> =
@@ -987,41 +994,33 @@ mod tests {
         assert_eq!(
             found,
             [
+                (mismatch(Value::Boolean(true), BaseType::Real), 0, Some(2)),
                 (
-                    EventProblem::ValueMismatch {
-                        kind: VariableKind::Real,
-                        value: Value::Boolean(true)
-                    },
-                    0,
-                    Some(2)
-                ),
-                (
-                    EventProblem::ValueMismatch {
-                        kind: VariableKind::Integer,
-                        value: Value::Real(2.5)
-                    },
+                    EventProblem::Value(CoercionError::OutOfRange(2.5)),
                     1,
                     Some(3)
                 ),
+                (mismatch(Value::Integer(1), BaseType::Boolean), 2, Some(4)),
                 (
-                    EventProblem::ValueMismatch {
-                        kind: VariableKind::Boolean,
-                        value: Value::Integer(1)
-                    },
-                    2,
-                    Some(4)
+                    EventProblem::Value(CoercionError::OutOfRange(3e9)),
+                    3,
+                    Some(5)
                 ),
-                (EventProblem::IntegerOutOfRange(3_000_000_000), 3, Some(5)),
+                (mismatch(Value::Integer(7), BaseType::String), 4, Some(6)),
                 (
-                    EventProblem::ValueMismatch {
-                        kind: VariableKind::String,
-                        value: Value::Integer(7)
-                    },
-                    4,
-                    Some(6)
+                    EventProblem::Value(CoercionError::NotAnItem {
+                        value: Value::String("reverse".into()),
+                        items: "lag = 1, instant = 2".into()
+                    }),
+                    5,
+                    Some(7)
                 ),
             ]
         );
+    }
+
+    fn mismatch(value: Value, target: BaseType) -> EventProblem {
+        EventProblem::Value(CoercionError::Mismatch { value, target })
     }
 
     #[test]
@@ -1036,16 +1035,8 @@ mod tests {
         assert_eq!(
             found,
             [
-                (
-                    EventProblem::BiasOnNonReal(VariableKind::Integer),
-                    0,
-                    Some(2)
-                ),
-                (
-                    EventProblem::BiasOnNonReal(VariableKind::Boolean),
-                    1,
-                    Some(3)
-                ),
+                (EventProblem::BiasOnNonReal(BaseType::Integer), 0, Some(2)),
+                (EventProblem::BiasOnNonReal(BaseType::Boolean), 1, Some(3)),
             ]
         );
         assert_eq!(message.lines().count(), 2, "{message}");

@@ -70,7 +70,7 @@ impl TempDir {
 }
 
 /// Unpacks every entry into `dir`, refusing names that would leave it and symbolic links.
-pub(super) fn unpack<R: io::Read + io::Seek>(
+pub(crate) fn unpack<R: io::Read + io::Seek>(
     archive: &mut zip::ZipArchive<R>,
     archive_path: &Path,
     dir: &Path,

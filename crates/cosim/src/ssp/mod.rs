@@ -19,7 +19,7 @@
 //! The order in which a Gauss-Seidel master steps the components is the engine's business,
 //! not the file format's: see [`crate::schedule`].
 
-mod archive;
+pub(crate) mod archive;
 mod error;
 pub mod model;
 mod reader;

@@ -206,26 +206,10 @@ pub struct ParameterValue {
     pub position: Position,
 }
 
-/// A parameter value (also a scenario's). `Integer` holds a 32-bit value (`xs:int`, FMI 2.0
-/// `fmi2Integer`).
-#[derive(Debug, Clone, PartialEq)]
-pub enum Value {
-    Real(f64),
-    Integer(i64),
-    Boolean(bool),
-    String(String),
-}
-
-impl fmt::Display for Value {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Value::Real(value) => write!(f, "{value}"),
-            Value::Integer(value) => write!(f, "{value}"),
-            Value::Boolean(value) => write!(f, "{value}"),
-            Value::String(value) => write!(f, "{value:?}"),
-        }
-    }
-}
+/// A parameter value: the model-description crate's [`Value`](model_description::Value), by
+/// whose rules it becomes a value of its variable. An `<ssv:Enumeration>` names an item, so it
+/// is read as a String.
+pub use model_description::Value;
 
 /// The parameter value a component receives once all bindings are combined; see
 /// [`System::parameters_for`].

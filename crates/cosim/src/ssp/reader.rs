@@ -458,7 +458,7 @@ impl SsdReader<'_> {
                 file: self.file.to_path_buf(),
                 position: element.position,
                 element: element.qualified_name.clone(),
-                child: "ssv:Real, ssv:Integer, ssv:Boolean or ssv:String",
+                child: "ssv:Real, ssv:Integer, ssv:Boolean, ssv:String or ssv:Enumeration",
             })?;
         let attribute = self.required_attribute(typed, "value")?;
         let text = attribute.value.as_str();
@@ -467,11 +467,9 @@ impl SsdReader<'_> {
                 "Real" => Value::Real(parse_xs_double(text).ok_or_else(|| {
                     self.invalid(typed, "value", attribute, "a number (xs:double)")
                 })?),
-                "Integer" => {
-                    Value::Integer(text.trim().parse::<i32>().map(i64::from).map_err(|_| {
-                        self.invalid(typed, "value", attribute, "a 32-bit integer (xs:int)")
-                    })?)
-                }
+                "Integer" => Value::Integer(text.trim().parse::<i32>().map_err(|_| {
+                    self.invalid(typed, "value", attribute, "a 32-bit integer (xs:int)")
+                })?),
                 "Boolean" => Value::Boolean(match text.trim() {
                     "true" | "1" => true,
                     "false" | "0" => false,
@@ -484,7 +482,8 @@ impl SsdReader<'_> {
                         ));
                     }
                 }),
-                "String" => Value::String(text.to_string()),
+                // The value of an enumeration parameter is the name of one of its items.
+                "String" | "Enumeration" => Value::String(text.to_string()),
                 _ => {
                     return Err(self.unsupported(
                         typed,
