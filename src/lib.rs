@@ -5,5 +5,6 @@
 pub mod cli;
 pub mod experiments;
 pub mod identification;
+pub mod inspect;
 pub mod plot;
 pub mod sweep;

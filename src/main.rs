@@ -372,72 +372,12 @@ fn inspect(path: &std::path::Path) -> Result<()> {
         .is_some_and(|e| e.eq_ignore_ascii_case("fmu"));
     if is_fmu {
         let fmu = cosim::slave::LoadedFmu::load(path)?;
-        let description = fmu.description();
-        outln!(
-            "{} ({}), FMI {}, GUID {}",
-            description.model_name,
-            description.model_identifier().unwrap_or("?"),
-            description.fmi_version,
-            description.guid
-        );
-        if let Some(text) = &description.description {
-            outln!("{text}");
-        }
-        outln!(
-            "{:<18} {:>4} {:<8} {:<20} {:<11} {:<8} {:<8} start",
-            "variable",
-            "vr",
-            "type",
-            "causality",
-            "variability",
-            "unit",
-            "display"
-        );
-        for v in &description.model_variables.variables {
-            let start = match &v.value {
-                model_description::VariableValue::Real(r) => r.start.map(|s| s.to_string()),
-                model_description::VariableValue::Integer(i) => i.start.map(|s| s.to_string()),
-                model_description::VariableValue::Boolean(b) => b.start.map(|s| s.to_string()),
-                model_description::VariableValue::String(s) => s.start.clone(),
-            };
-            outln!(
-                "{:<18} {:>4} {:<8} {:<20} {:<11} {:<8} {:<8} {}",
-                v.name,
-                v.value_reference,
-                v.kind().to_string(),
-                v.causality.as_str(),
-                v.variability.as_str(),
-                v.unit(description).unwrap_or(""),
-                v.display_unit(description).unwrap_or(""),
-                start.unwrap_or_default()
-            );
-        }
+        out!("{}", ship_cosim::inspect::describe_fmu(fmu.description()));
         return Ok(());
     }
-    let structure =
-        cosim::ssp::SystemStructure::from_path(path).map_err(|e| anyhow::anyhow!("{e}"))?;
-    structure.validate().map_err(|e| anyhow::anyhow!("{e}"))?;
-    outln!(
-        "system \"{}\" in {}",
-        structure.system.name,
-        structure.ssd_file.display()
-    );
-    for (name, file) in cosim::execution::component_files(&structure) {
-        match file {
-            Ok(file) => outln!("  component {name}: {}", file.display()),
-            Err(message) => outln!("  component {name}: {message}"),
-        }
-    }
-    for connection in &structure.system.connections {
-        if let Some(flow) = structure.system.flow(connection) {
-            outln!("  {} -> {}", flow.from, flow.to);
-        }
-    }
-    let order = cosim::schedule::execution_order(&structure.system);
-    outln!(
-        "  Gauss-Seidel order: {}",
-        order.names(&structure.system).join(", ")
-    );
+    let structure = cosim::ssp::SystemStructure::from_path(path)?;
+    structure.validate()?;
+    out!("{}", ship_cosim::inspect::describe_system(&structure));
     Ok(())
 }
 

@@ -7,7 +7,7 @@
 //! | variable | accepted |
 //! |---|---|
 //! | Real | a Real; an Integer (exactly, as every 32-bit integer is a double) |
-//! | Integer | an Integer; a Real that is a whole number within 32 bits (`2.0`, or `1` deg of an axis in rad would not be) |
+//! | Integer | an Integer; a Real that is a whole number within 32 bits (`2.0` is 2; `2.5` is refused) |
 //! | Enumeration | as Integer, and it must be the value of one of the type's items; or a String naming an item |
 //! | Boolean | a Boolean only (`1` is refused: libcosim refuses it too, and it hides typos) |
 //! | String | a String only |
