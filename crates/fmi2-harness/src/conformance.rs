@@ -1,14 +1,12 @@
 //! Checks every FMU of the project must pass through its C interface. Each FMU's test file
-//! calls these with its library and a [`Subject`] describing a few of its variables.
+//! calls these with a [`Subject`] describing a few of its variables.
 
-use crate::{ERROR, Instance, Library, OK, fmi2 as c};
+use crate::{ERROR, Fmu, Instance, OK, fmi2 as c};
 use std::ffi::CString;
 
 /// What the generic checks need to know of an FMU.
 pub struct Subject<'a> {
-    pub library: &'a Library,
-    pub guid: &'a str,
-    pub resource_uri: Option<String>,
+    pub fmu: &'a Fmu,
     /// A Real input (value reference) and a value to drive it with at time t.
     pub input: u32,
     pub input_signal: fn(f64) -> f64,
@@ -23,14 +21,7 @@ pub struct Subject<'a> {
 
 impl Subject<'_> {
     pub fn instantiate(&self, name: &str) -> Instance<'_> {
-        self.library
-            .instantiate(
-                Some(name),
-                Some(self.guid),
-                self.resource_uri.as_deref(),
-                false,
-            )
-            .unwrap_or_else(|messages| panic!("fmi2Instantiate failed: {messages:?}"))
+        self.fmu.instantiate(name)
     }
 
     /// An instance ready to step at t = 0 with the setup parameters applied.
@@ -83,8 +74,9 @@ pub fn exports_exactly_the_fmi_functions(path: &std::path::Path) {
 
 /// fmi2Instantiate answers NULL, with a logged reason, to every malformed request.
 pub fn bad_instantiations_are_refused(subject: &Subject<'_>) {
-    let library = subject.library;
-    let resources = subject.resource_uri.as_deref();
+    let library = &subject.fmu.library;
+    let resources = subject.fmu.resource_uri.as_deref();
+    let guid = subject.fmu.guid();
     type Outcome<'a> = Result<Instance<'a>, Vec<crate::Message>>;
     let cases: [(&str, Outcome<'_>, &str); 5] = [
         (
@@ -104,12 +96,12 @@ pub fn bad_instantiations_are_refused(subject: &Subject<'_>) {
         ),
         (
             "NULL name",
-            library.instantiate(None, Some(subject.guid), resources, false),
+            library.instantiate(None, Some(guid), resources, false),
             "instanceName",
         ),
         (
             "empty name",
-            library.instantiate(Some(""), Some(subject.guid), resources, false),
+            library.instantiate(Some(""), Some(guid), resources, false),
             "instanceName",
         ),
         (
@@ -117,7 +109,7 @@ pub fn bad_instantiations_are_refused(subject: &Subject<'_>) {
             library.instantiate_typed(
                 Some("a"),
                 c::fmi2Type_fmi2ModelExchange,
-                Some(subject.guid),
+                Some(guid),
                 resources,
                 false,
             ),
@@ -137,7 +129,7 @@ pub fn bad_instantiations_are_refused(subject: &Subject<'_>) {
     }
     // No callbacks at all: NULL, and nothing to log with.
     let name = CString::new("a").unwrap();
-    let guid = CString::new(subject.guid).unwrap();
+    let guid = CString::new(guid).unwrap();
     // SAFETY: a NULL callback struct is what is being tested; the FMU must not read it.
     let component = unsafe {
         library.binding.fmi2Instantiate(
@@ -236,7 +228,7 @@ fn expect_error(instance: &Instance<'_>, status: c::fmi2Status, what: &str, need
 /// Value references, NULL pointers, non-finite values, step sizes, communication points, stop
 /// time, stale handles: each an error status with a log message that names the problem.
 pub fn bad_arguments_are_errors(subject: &Subject<'_>) {
-    let b = &subject.library.binding;
+    let b = &subject.fmu.library.binding;
     let fresh = || subject.ready("arguments");
 
     let i = fresh();
@@ -782,14 +774,71 @@ fn call_through_c(
     }
 }
 
-/// Emits one `#[test]` per generic check for the FMU whose [`Subject`] the expression builds
-/// and whose shared library is `$library` (e.g. `"mariner_fmu"`).
+/// The table generated into the FMU from its model description (the GUID, the identifier and
+/// the variables the tests take their value references from) is the contract's, read here
+/// from the XML; its direct per-type index agrees with a search of the table.
+pub fn the_generated_table_is_the_contract(fmu: &Fmu) {
+    let info = fmu.info;
+    let contract = fmu.contract();
+    let description = model_description::read(&contract)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", contract.display()));
+    assert_eq!(info.guid, description.guid, "GUID");
+    assert_eq!(
+        Some(info.model_identifier),
+        description.model_identifier(),
+        "model identifier"
+    );
+    let mut from_xml: Vec<_> = description
+        .model_variables
+        .variables
+        .iter()
+        .map(|v| {
+            (
+                v.kind(),
+                v.value_reference,
+                v.name.as_str(),
+                v.causality,
+                v.variability,
+            )
+        })
+        .collect();
+    from_xml.sort_by_key(|v| (v.0, v.1));
+    let generated: Vec<_> = info
+        .variables
+        .iter()
+        .map(|v| {
+            (
+                v.kind,
+                v.value_reference,
+                v.name,
+                v.causality,
+                v.variability,
+            )
+        })
+        .collect();
+    assert_eq!(generated, from_xml, "variables of {}", contract.display());
+    let categories: Vec<&str> = description
+        .log_categories
+        .categories
+        .iter()
+        .map(|c| c.name.as_str())
+        .collect();
+    assert_eq!(info.log_categories, categories.as_slice(), "log categories");
+    info.verify_index()
+        .expect("direct tables and binary search agree");
+}
+
+/// Emits one `#[test]` per generic check for the FMU whose [`Subject`] the expression builds.
 #[macro_export]
 macro_rules! conformance_tests {
-    ($library:expr, $subject:expr) => {
+    ($subject:expr) => {
         #[test]
         fn exports_exactly_the_fmi_functions() {
-            $crate::conformance::exports_exactly_the_fmi_functions(&$crate::cdylib_path($library));
+            $crate::conformance::exports_exactly_the_fmi_functions(&$subject.fmu.library.path);
+        }
+        #[test]
+        fn the_generated_table_is_the_contract() {
+            $crate::conformance::the_generated_table_is_the_contract($subject.fmu);
         }
         #[test]
         fn bad_instantiations_are_refused() {
@@ -831,21 +880,26 @@ macro_rules! conformance_tests {
 }
 
 /// Emits the test of generated call sequences for an FMU: `FMI_FUZZ_CASES` sequences (else
-/// `$cases`) of up to 40 calls, checked by [`crate::fuzz`]'s oracle against the model
-/// description `$xml`, seeded with `$seed` (`FMI_FUZZ_SEED` overrides it).
+/// `$cases`) of up to 40 calls, checked by [`crate::fuzz`]'s oracle against the FMU's
+/// contract (its model description, read from the XML), seeded with `$seed` (`FMI_FUZZ_SEED`
+/// overrides it).
 #[macro_export]
 macro_rules! fuzz_tests {
-    ($subject:expr, $xml:expr, $cases:expr, $seed:expr) => {
+    ($subject:expr, $cases:expr, $seed:expr) => {
         #[test]
         fn generated_call_sequences_get_the_statuses_the_standard_prescribes() {
-            let interface = $crate::fuzz::Interface::read($xml);
+            let subject = $subject;
+            let interface = $crate::fuzz::Interface::read(subject.fmu.contract());
             let cases = $crate::fuzz::cases_from_env($cases);
             let seed = std::env::var("FMI_FUZZ_SEED")
                 .ok()
                 .and_then(|s| s.parse().ok())
                 .unwrap_or($seed);
-            let counts = $crate::fuzz::campaign(&$subject, &interface, cases, 40, seed);
-            eprintln!("{}: {counts:?}", $xml);
+            let counts = $crate::fuzz::campaign(&subject, &interface, cases, 40, seed);
+            eprintln!(
+                "{} (seed {seed}): {counts:?}",
+                subject.fmu.info.model_identifier
+            );
             assert_eq!(counts.sequences, u64::from(cases));
             // The campaign reaches the interesting states, not only the errors.
             assert!(counts.steps_taken > counts.sequences, "{counts:?}");

@@ -54,9 +54,10 @@ pub struct Interface {
 
 impl Interface {
     /// The interface of the model description in the file `xml`.
-    pub fn read(xml: &str) -> Interface {
+    pub fn read(xml: impl AsRef<std::path::Path>) -> Interface {
+        let xml = xml.as_ref();
         let description = model_description::read(xml)
-            .unwrap_or_else(|e| panic!("cannot read the model description {xml}: {e}"));
+            .unwrap_or_else(|e| panic!("cannot read the model description {}: {e}", xml.display()));
         Interface::of(&description)
     }
 
@@ -682,24 +683,25 @@ impl<'a> Run<'a> {
                 // An instance is live: a second, bad instantiation must give NULL and leave
                 // this one alone.
                 let library = instance.library;
+                let fmu = self.subject.fmu;
                 let refused = match bad % 3 {
                     0 => library.instantiate(
                         Some("x"),
                         Some("{not-the-guid}"),
-                        self.subject.resource_uri.as_deref(),
+                        fmu.resource_uri.as_deref(),
                         false,
                     ),
                     1 => library.instantiate(
                         None,
-                        Some(self.subject.guid),
-                        self.subject.resource_uri.as_deref(),
+                        Some(fmu.guid()),
+                        fmu.resource_uri.as_deref(),
                         false,
                     ),
                     _ => library.instantiate_typed(
                         Some("x"),
                         c::fmi2Type_fmi2ModelExchange,
-                        Some(self.subject.guid),
-                        self.subject.resource_uri.as_deref(),
+                        Some(fmu.guid()),
+                        fmu.resource_uri.as_deref(),
                         false,
                     ),
                 };
@@ -1291,7 +1293,7 @@ impl<'a> Run<'a> {
     /// Calls when the instance has been freed: on the stale handle they must be errors; an
     /// instantiation makes a new instance.
     fn without_live_instance(&mut self, call: &Call) -> Result<(), TestCaseError> {
-        let library = self.subject.library;
+        let library = &self.subject.fmu.library;
         match call {
             Call::Instantiate { bad: 0 } | Call::Ready => {
                 self.instance = Some(self.subject.instantiate("fuzz-again"));

@@ -84,6 +84,8 @@ pub fn cdylib_path(library_name: &str) -> PathBuf {
 /// An FMU shared library, opened.
 pub struct Library {
     pub binding: c::Fmi2Binding,
+    /// The file it was opened from.
+    pub path: PathBuf,
 }
 
 impl Library {
@@ -92,7 +94,10 @@ impl Library {
         // SAFETY: loading a library runs its initialisers; ours are Rust cdylibs of this project.
         let binding = unsafe { c::Fmi2Binding::new(path) }
             .unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()));
-        Library { binding }
+        Library {
+            binding,
+            path: path.to_path_buf(),
+        }
     }
 
     /// Calls fmi2Instantiate; `None` when the FMU answered NULL, with the messages it logged.
@@ -254,6 +259,19 @@ impl Instance<'_> {
             Err(status)
         }
     }
+    /// The value of one Real variable.
+    ///
+    /// # Panics
+    /// When fmi2GetReal does not answer fmi2OK, with the reason the FMU logged.
+    pub fn real(&self, vr: u32) -> f64 {
+        match self.get_real(&[vr]) {
+            Ok(values) => values[0],
+            Err(status) => panic!(
+                "fmi2GetReal of {vr} answered {status}: {}",
+                self.last_error()
+            ),
+        }
+    }
     pub fn set_integer(&self, vrs: &[u32], values: &[i32]) -> c::fmi2Status {
         // SAFETY: both arrays hold vrs.len() elements.
         unsafe {
@@ -407,4 +425,7 @@ pub fn exported_symbols(path: &Path) -> Result<Vec<String>, String> {
 pub use model_description::codegen::FMI2_FUNCTIONS;
 
 pub mod conformance;
+mod fmu;
 pub mod fuzz;
+
+pub use fmu::{Fmu, every_tenth, largest_difference, logged_error, resource_uri, workspace_root};

@@ -5,11 +5,10 @@
 //! benchmark loads `target/release/libmariner_fmu.so`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use fmi2_harness::{Library, OK, cdylib_path};
+use fmi2_harness::{Fmu, OK};
 use mariner::{HullParams, InitialConditions, Mariner, RudderMode};
+use mariner_fmu::vr;
 use std::hint::black_box;
-
-const GUID: &str = "{4fd71460-8a54-4822-93a8-c8b362aa5b28}";
 
 fn model_step(c: &mut Criterion) {
     let mut ship = Mariner::new(
@@ -26,36 +25,20 @@ fn model_step(c: &mut Criterion) {
 }
 
 fn one_hour_through_the_c_interface(c: &mut Criterion) {
-    let library = Library::load(cdylib_path("mariner_fmu"));
-    let description = model_description::read(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../model-descriptions/Mariner.xml"
-    ))
-    .expect("model description");
-    let vr = |name: &str| {
-        description
-            .variable(name)
-            .expect("variable")
-            .value_reference
-    };
-    let (delta, outputs) = (
-        vr("delta"),
-        [vr("psi"), vr("r"), vr("U"), vr("north"), vr("east")],
-    );
+    let fmu = Fmu::load("mariner_fmu", &mariner_fmu::MODEL_INFO);
+    let outputs = [vr::psi, vr::r, vr::U, vr::north, vr::east];
     let mut group = c.benchmark_group("mariner FMU");
     group.sample_size(10);
     group.bench_function("1 h simulated, h = 0.1 s, through the C ABI", |b| {
         b.iter(|| {
-            let instance = library
-                .instantiate(Some("bench"), Some(GUID), None, false)
-                .expect("instantiate");
+            let instance = fmu.instantiate("bench");
             instance.initialize(0.0, None);
             let mut psi = 0.0;
             for n in 0..36_000 {
                 let t = n as f64 * 0.1;
                 // A course-keeping-like rudder so the hull is not trivially at rest.
                 let rudder = if (n / 600) % 2 == 0 { 0.1 } else { -0.1 };
-                assert_eq!(instance.set_real(&[delta], &[rudder]), OK);
+                assert_eq!(instance.set_real(&[vr::delta], &[rudder]), OK);
                 assert_eq!(instance.do_step(t, 0.1), OK);
                 psi = instance.get_real(&outputs).expect("outputs")[0];
             }

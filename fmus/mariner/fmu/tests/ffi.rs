@@ -1,35 +1,24 @@
 //! The Mariner FMU through its C interface, as an importer sees it.
 
 use fmi2_harness::conformance::Subject;
-use fmi2_harness::{DISCARD, ERROR, Instance, Library, OK, cdylib_path, fmi2 as c};
+use fmi2_harness::{DISCARD, ERROR, Fmu, Instance, OK, every_tenth, fmi2 as c, largest_difference};
+use mariner_fmu::vr;
 use std::f64::consts::TAU;
 use std::sync::LazyLock;
 
-const GUID: &str = "{4fd71460-8a54-4822-93a8-c8b362aa5b28}";
-const DELTA: u32 = 0;
-const PSI: u32 = 1;
-const R: u32 = 2;
-const U: u32 = 3;
-const V: u32 = 4;
-const SPEED: u32 = 5;
-const NORTH: u32 = 6;
-const EAST: u32 = 7;
-const DELTA_ACTUAL: u32 = 8;
-const U0: u32 = 10;
-const L: u32 = 11;
-const INTEGRATOR_STEP: u32 = 14;
-const PSI_START: u32 = 20;
-const NORTH_START: u32 = 21;
-const EAST_START: u32 = 22;
-const U_START: u32 = 23;
-const V_START: u32 = 24;
-const R_START: u32 = 25;
-const INTERNAL_RUDDER: u32 = 0;
-
-const OUTPUTS: [u32; 8] = [PSI, R, U, V, SPEED, NORTH, EAST, DELTA_ACTUAL];
+const OUTPUTS: [u32; 8] = [
+    vr::psi,
+    vr::r,
+    vr::u,
+    vr::v,
+    vr::U,
+    vr::north,
+    vr::east,
+    vr::delta_actual,
+];
 const DESIGN_SPEED: f64 = 7.7175;
 
-static LIBRARY: LazyLock<Library> = LazyLock::new(|| Library::load(cdylib_path("mariner_fmu")));
+static FMU: LazyLock<Fmu> = LazyLock::new(|| Fmu::load("mariner_fmu", &mariner_fmu::MODEL_INFO));
 
 /// A rudder pattern of 10 to 35 deg changes every 2 s, so that the short runs of the generic
 /// checks see the hull respond in both directions.
@@ -45,34 +34,29 @@ fn rudder(t: f64) -> f64 {
 
 fn subject() -> Subject<'static> {
     Subject {
-        library: &LIBRARY,
-        guid: GUID,
-        resource_uri: None,
-        input: DELTA,
+        fmu: &FMU,
+        input: vr::delta,
         input_signal: rudder,
         outputs: &OUTPUTS,
-        fixed_parameter: U0,
-        setup: &[(PSI_START, 0.5), (R_START, 0.002), (V_START, 0.1)],
+        fixed_parameter: vr::U0,
+        setup: &[
+            (vr::psi_start, 0.5),
+            (vr::r_start, 0.002),
+            (vr::v_start, 0.1),
+        ],
         step: 0.1,
     }
 }
 
-fmi2_harness::conformance_tests!("mariner_fmu", subject());
+fmi2_harness::conformance_tests!(subject());
 
 fn instance(name: &str) -> Instance<'static> {
-    LIBRARY
-        .instantiate(Some(name), Some(GUID), None, false)
-        .unwrap_or_else(|messages| panic!("fmi2Instantiate failed: {messages:?}"))
-}
-
-fn real(i: &Instance<'_>, vr: u32) -> f64 {
-    i.get_real(&[vr])
-        .unwrap_or_else(|_| panic!("{}", i.last_error()))[0]
+    FMU.instantiate(name)
 }
 
 /// Holds `delta` over `steps` steps of `h` from `t0`; returns the time reached.
 fn hold(i: &Instance<'_>, delta: f64, t0: f64, h: f64, steps: usize) -> f64 {
-    assert_eq!(i.set_real(&[DELTA], &[delta]), OK, "{}", i.last_error());
+    assert_eq!(i.set_real(&[vr::delta], &[delta]), OK, "{}", i.last_error());
     for n in 0..steps {
         let t = t0 + n as f64 * h;
         assert_eq!(i.do_step(t, h), OK, "at t = {t}: {}", i.last_error());
@@ -88,36 +72,26 @@ fn grid_rudder(tenth: usize) -> f64 {
     (20.0 * (TAU * t / 120.0).sin() + kick).to_radians()
 }
 
-/// Runs the FMU with communication step `h` over `stop` s and returns psi every 0.1 s.
-fn heading_every_tenth(h: f64, stop: f64) -> Vec<f64> {
+/// Runs the FMU with communication step `h` over 600 s and returns psi every 0.1 s.
+fn heading_every_tenth(h: f64) -> Vec<f64> {
     let i = instance("grid");
-    i.initialize(0.0, Some(stop));
-    let per_tenth = (0.1 / h).round() as usize;
-    let steps = (stop / h).round() as usize;
-    let mut samples = Vec::with_capacity(steps / per_tenth);
-    for n in 0..steps {
-        let t = n as f64 * h;
+    i.initialize(0.0, Some(600.0));
+    every_tenth(
+        &i,
+        h,
+        6000,
         // The rudder changes on the 0.1 s grid only, so both runs see the same input.
-        assert_eq!(i.set_real(&[DELTA], &[grid_rudder(n / per_tenth)]), OK);
-        assert_eq!(i.do_step(t, h), OK, "{}", i.last_error());
-        if (n + 1) % per_tenth == 0 {
-            samples.push(real(&i, PSI));
-        }
-    }
-    samples
+        |i, k| assert_eq!(i.set_real(&[vr::delta], &[grid_rudder(k)]), OK),
+        |i| i.real(vr::psi),
+    )
 }
 
 #[test]
 fn results_do_not_depend_on_the_communication_step() {
-    let coarse = heading_every_tenth(0.1, 600.0);
-    let fine = heading_every_tenth(0.01, 600.0);
+    let coarse = heading_every_tenth(0.1);
+    let fine = heading_every_tenth(0.01);
     assert_eq!(coarse.len(), 6000);
-    assert_eq!(coarse.len(), fine.len());
-    let worst = coarse
-        .iter()
-        .zip(&fine)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
+    let worst = largest_difference(&coarse, &fine);
     assert!(worst < 1e-6, "largest heading difference {worst} rad");
     // The run did manoeuvre: the check is not comparing two straight lines.
     let swing = coarse.iter().fold(0.0_f64, |m, psi| m.max(psi.abs()));
@@ -130,11 +104,14 @@ fn results_do_not_depend_on_the_communication_step() {
 fn twenty_degrees_of_rudder_gives_the_known_steady_turn() {
     let i = instance("turn-20");
     i.initialize(0.0, None);
-    assert!((real(&i, SPEED) - DESIGN_SPEED).abs() < 1e-12);
+    assert!((i.real(vr::U) - DESIGN_SPEED).abs() < 1e-12);
     let t = hold(&i, 20f64.to_radians(), 0.0, 0.1, 6000);
-    let yaw_rate = real(&i, R).to_degrees();
-    let speed = real(&i, SPEED);
-    assert!(real(&i, PSI) > 0.0, "a positive rudder turns to starboard");
+    let yaw_rate = i.real(vr::r).to_degrees();
+    let speed = i.real(vr::U);
+    assert!(
+        i.real(vr::psi) > 0.0,
+        "a positive rudder turns to starboard"
+    );
     assert!(
         (yaw_rate - 0.59).abs() < 0.03,
         "steady yaw rate {yaw_rate} deg/s"
@@ -142,11 +119,11 @@ fn twenty_degrees_of_rudder_gives_the_known_steady_turn() {
     assert!((speed - 6.4).abs() < 0.1, "steady speed {speed} m/s");
     // Steady indeed: another minute changes neither.
     hold(&i, 20f64.to_radians(), t, 0.1, 600);
-    assert!((real(&i, R).to_degrees() - yaw_rate).abs() < 1e-3);
-    assert!((real(&i, SPEED) - speed).abs() < 1e-3);
+    assert!((i.real(vr::r).to_degrees() - yaw_rate).abs() < 1e-3);
+    assert!((i.real(vr::U) - speed).abs() < 1e-3);
     // U is the total speed of the velocity outputs.
-    let (u, v) = (real(&i, U), real(&i, V));
-    assert!(((DESIGN_SPEED + u).hypot(v) - real(&i, SPEED)).abs() < 1e-12);
+    let (u, v) = (i.real(vr::u), i.real(vr::v));
+    assert!(((DESIGN_SPEED + u).hypot(v) - i.real(vr::U)).abs() < 1e-12);
     assert!(u < 0.0, "the turn costs speed");
     assert!(
         v < 0.0,
@@ -159,22 +136,25 @@ fn a_port_rudder_turns_to_port() {
     let i = instance("turn-port");
     i.initialize(0.0, None);
     hold(&i, -20f64.to_radians(), 0.0, 0.1, 600);
-    assert!(real(&i, PSI) < 0.0);
-    assert!(real(&i, R) < 0.0);
-    assert!(real(&i, EAST) < 0.0, "heading north, a port turn goes west");
-    assert!(real(&i, NORTH) > 0.0);
+    assert!(i.real(vr::psi) < 0.0);
+    assert!(i.real(vr::r) < 0.0);
+    assert!(
+        i.real(vr::east) < 0.0,
+        "heading north, a port turn goes west"
+    );
+    assert!(i.real(vr::north) > 0.0);
 }
 
 #[test]
 fn heading_is_continuous_and_not_wrapped() {
     let i = instance("circles");
     i.initialize(0.0, None);
-    assert_eq!(i.set_real(&[DELTA], &[35f64.to_radians()]), OK);
-    let mut previous = real(&i, PSI);
+    assert_eq!(i.set_real(&[vr::delta], &[35f64.to_radians()]), OK);
+    let mut previous = i.real(vr::psi);
     let h = 0.5;
     for n in 0..2400 {
         assert_eq!(i.do_step(n as f64 * h, h), OK, "{}", i.last_error());
-        let psi = real(&i, PSI);
+        let psi = i.real(vr::psi);
         assert!(
             (0.0..0.02).contains(&(psi - previous)),
             "heading jumped from {previous} to {psi} rad"
@@ -191,17 +171,17 @@ fn heading_is_continuous_and_not_wrapped() {
 fn outputs_before_the_first_step_are_the_start_values() {
     let i = instance("start");
     let starts = [
-        (PSI_START, 1.0),
-        (NORTH_START, 100.0),
-        (EAST_START, -50.0),
-        (U_START, -0.5),
-        (V_START, 0.1),
-        (R_START, -0.003),
+        (vr::psi_start, 1.0),
+        (vr::north_start, 100.0),
+        (vr::east_start, -50.0),
+        (vr::u_start, -0.5),
+        (vr::v_start, 0.1),
+        (vr::r_start, -0.003),
     ];
     for (vr, value) in starts {
         assert_eq!(i.set_real(&[vr], &[value]), OK, "{}", i.last_error());
     }
-    assert_eq!(i.set_real(&[DELTA], &[0.1]), OK);
+    assert_eq!(i.set_real(&[vr::delta], &[0.1]), OK);
     assert_eq!(i.setup(0.0, None), OK);
     assert_eq!(i.enter_init(), OK);
     let expected = [
@@ -227,10 +207,10 @@ fn outputs_before_the_first_step_are_the_start_values() {
     );
     // Parameters read back as set.
     assert_eq!(
-        i.get_real(&[PSI_START, U0, L]).unwrap(),
+        i.get_real(&[vr::psi_start, vr::U0, vr::L]).unwrap(),
         [1.0, DESIGN_SPEED, 160.93]
     );
-    assert_eq!(i.get_boolean(&[INTERNAL_RUDDER]).unwrap(), [0]);
+    assert_eq!(i.get_boolean(&[vr::internal_rudder]).unwrap(), [0]);
 }
 
 #[test]
@@ -238,37 +218,37 @@ fn direct_rudder_is_the_input_without_limits() {
     let i = instance("direct");
     i.initialize(0.0, None);
     // 60 deg: the hull applies whatever the steering gear reports.
-    assert_eq!(i.set_real(&[DELTA], &[60f64.to_radians()]), OK);
+    assert_eq!(i.set_real(&[vr::delta], &[60f64.to_radians()]), OK);
     assert_eq!(
-        real(&i, DELTA_ACTUAL),
+        i.real(vr::delta_actual),
         60f64.to_radians(),
         "direct feedthrough"
     );
     assert_eq!(i.do_step(0.0, 0.1), OK);
-    assert_eq!(real(&i, DELTA_ACTUAL), 60f64.to_radians());
-    assert_eq!(i.set_real(&[DELTA], &[-0.2]), OK);
-    assert_eq!(real(&i, DELTA_ACTUAL), -0.2);
+    assert_eq!(i.real(vr::delta_actual), 60f64.to_radians());
+    assert_eq!(i.set_real(&[vr::delta], &[-0.2]), OK);
+    assert_eq!(i.real(vr::delta_actual), -0.2);
 }
 
 #[test]
 fn internal_rudder_servo_is_rate_limited_and_saturated() {
     let i = instance("servo");
     assert_eq!(
-        i.set_boolean(&[INTERNAL_RUDDER], &[1]),
+        i.set_boolean(&[vr::internal_rudder], &[1]),
         OK,
         "{}",
         i.last_error()
     );
     i.initialize(0.0, None);
     assert_eq!(i.set_debug_logging(true, &["logEvents"]), OK);
-    assert_eq!(i.set_real(&[DELTA], &[20f64.to_radians()]), OK);
-    assert_eq!(real(&i, DELTA_ACTUAL), 0.0, "the servo starts amidships");
+    assert_eq!(i.set_real(&[vr::delta], &[20f64.to_radians()]), OK);
+    assert_eq!(i.real(vr::delta_actual), 0.0, "the servo starts amidships");
     let h = 0.1;
     let mut previous = 0.0;
     let mut fastest: f64 = 0.0;
     for n in 0..300 {
         assert_eq!(i.do_step(n as f64 * h, h), OK, "{}", i.last_error());
-        let delta = real(&i, DELTA_ACTUAL);
+        let delta = i.real(vr::delta_actual);
         fastest = fastest.max((delta - previous).to_degrees() / h);
         previous = delta;
         if n == 9 {
@@ -286,15 +266,15 @@ fn internal_rudder_servo_is_rate_limited_and_saturated() {
         "{previous} rad after 30 s"
     );
     assert!(
-        real(&i, R) > 0.0,
+        i.real(vr::r) > 0.0,
         "the positive command still turns to starboard"
     );
 
     // A 50 deg command saturates at the 40 deg rudder_limit, and says so.
     let t = hold(&i, 50f64.to_radians(), 30.0, h, 200);
-    assert!((real(&i, DELTA_ACTUAL).to_degrees() - 40.0).abs() < 1e-6);
+    assert!((i.real(vr::delta_actual).to_degrees() - 40.0).abs() < 1e-6);
     assert_eq!(
-        real(&i, DELTA),
+        i.real(vr::delta),
         50f64.to_radians(),
         "the input reads back unchanged"
     );
@@ -326,14 +306,14 @@ fn exit_init_error(settings: &[(u32, f64)]) -> String {
 #[test]
 fn bad_parameters_fail_initialisation_naming_the_parameter() {
     // A start state with no speed through the water: each value is valid, together not.
-    let message = exit_init_error(&[(U_START, -DESIGN_SPEED)]);
+    let message = exit_init_error(&[(vr::u_start, -DESIGN_SPEED)]);
     assert!(message.contains("u_start"), "{message}");
     // Values that must be positive have a positive min: the setter refuses zero already (a
     // zero or subnormal integrator step would make one step run for ever).
     for (vr, name) in [
-        (U0, "U0"),
-        (INTEGRATOR_STEP, "integrator_step"),
-        (L, "\"L\""),
+        (vr::U0, "U0"),
+        (vr::integrator_step, "integrator_step"),
+        (vr::L, "\"L\""),
     ] {
         let i = instance("zero");
         assert_eq!(i.set_real(&[vr], &[0.0]), ERROR);
@@ -344,7 +324,7 @@ fn bad_parameters_fail_initialisation_naming_the_parameter() {
         );
     }
     let i = instance("negative");
-    assert_eq!(i.set_real(&[U0], &[-1.0]), ERROR);
+    assert_eq!(i.set_real(&[vr::U0], &[-1.0]), ERROR);
     assert!(i.last_error().contains("min"), "{}", i.last_error());
 }
 
@@ -352,7 +332,7 @@ fn bad_parameters_fail_initialisation_naming_the_parameter() {
 fn leaving_the_valid_range_terminates_the_simulation() {
     let i = instance("absurd");
     // A surge perturbation of six times the design speed is outside the model's range.
-    assert_eq!(i.set_real(&[U_START], &[6.0 * DESIGN_SPEED]), OK);
+    assert_eq!(i.set_real(&[vr::u_start], &[6.0 * DESIGN_SPEED]), OK);
     i.initialize(0.0, None);
     let before = i.get_real(&OUTPUTS).unwrap();
     assert_eq!(i.do_step(0.0, 0.1), DISCARD);
@@ -374,19 +354,4 @@ fn leaving_the_valid_range_terminates_the_simulation() {
     assert_eq!(i.do_step(0.0, 0.1), ERROR, "no further steps");
 }
 
-#[test]
-fn the_variable_tables_agree_with_a_search_of_the_model_description() {
-    mariner_fmu::MODEL_INFO
-        .verify_index()
-        .expect("direct tables and binary search agree");
-}
-
-fmi2_harness::fuzz_tests!(
-    subject(),
-    concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../model-descriptions/Mariner.xml"
-    ),
-    100_000,
-    1
-);
+fmi2_harness::fuzz_tests!(subject(), 100_000, 1);
