@@ -511,8 +511,11 @@ macro_rules! fuzz_tests {
                 subject.fmu.info.model_identifier
             );
             assert_eq!(counts.sequences, u64::from(cases));
-            // The campaign reaches the interesting states, not only the errors.
+            // The campaign reaches the interesting states, not only the errors, and makes
+            // calls whose outcome the standard leaves to the model in known-good instances,
+            // where they must succeed.
             assert!(counts.steps_taken > counts.sequences, "{counts:?}");
+            assert!(counts.known_good > counts.sequences, "{counts:?}");
             assert!(counts.ok > counts.errors / 4, "{counts:?}");
         }
     };

@@ -130,8 +130,11 @@ impl Run<'_> {
             }
         };
         let expect = match function {
-            // Whether the model can start from the parameters it was given depends on it.
-            Function::ExitInitializationMode if self.allowed(function) => Expect::OkOrError,
+            // Whether the model can start from the parameters it was given depends on it,
+            // unless they are known good.
+            Function::ExitInitializationMode if self.allowed(function) => {
+                self.model_dependent(Expect::OkOrError)
+            }
             _ => self.expect(function, true),
         };
         Judged::new(status, expect)
@@ -159,7 +162,10 @@ impl Run<'_> {
         // SAFETY: a live component; plain numbers.
         let status = unsafe { b.fmi2DoStep(component, point, step, 1) };
         if self.allowed(Function::DoStep) && valid {
-            Judged::new(status, Expect::Step).learning(Learn::StepEnds(end))
+            // A step the model cannot take ends the run (fmi2Discard) or fails, unless the
+            // instance is known good.
+            let expect = self.model_dependent(Expect::Step);
+            Judged::new(status, expect).learning(Learn::StepEnds(end))
         } else {
             Judged::new(status, Expect::Error)
         }

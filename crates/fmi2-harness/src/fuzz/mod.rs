@@ -1,7 +1,7 @@
 //! Generated FMI call sequences against an FMU through its C interface, each call checked
-//! against an oracle: a model of the FMI 2.0 Co-Simulation rules written here from the
-//! standard (section 4.2.4, the table of allowed calling sequences, and the conditions of
-//! each function), independent of the export layer's own tables.
+//! against an oracle (module `oracle`): a model of the FMI 2.0 Co-Simulation rules written here
+//! from the standard (section 4.2.4, the table of allowed calling sequences, and the
+//! conditions of each function), independent of the export layer's own tables.
 //!
 //! A sequence is any mix of calls in any state: the lifecycle, steps with good and bad
 //! communication points and step sizes (zero, negative, NaN, infinite, huge, subnormal), gets
@@ -13,9 +13,15 @@
 //! fatal status, or an error without a logged reason fails the sequence, and proptest then
 //! shrinks it to a minimal one. A crash ends the test process, which fails the test.
 //!
-//! Statuses that depend on the model (fmi2ExitInitializationMode after parameters were set to
-//! extreme values, a step the model cannot take) are allowed to be OK or an error with a
-//! logged reason; everything else is exact.
+//! A call the standard allows in the current state, with valid arguments, must answer
+//! fmi2OK; only invalid calls may fail. Where the standard leaves the outcome to the model
+//! (fmi2ExitInitializationMode, which may refuse the parameters it was given; a step the
+//! model cannot take, which may end the run with fmi2Discard or fail; values read in
+//! initialisation mode, from parameters not yet accepted, or in the error state) the oracle
+//! still demands fmi2OK while the instance is known good: every value it was given since
+//! instantiation or reset is nominal (a start value, a valid Integer or Boolean mode, an
+//! input of magnitude at most 1). Only after other values may such a call answer an error
+//! (or a step fmi2Discard) with a logged reason.
 
 mod fmu_states;
 mod lifecycle;
@@ -42,6 +48,10 @@ pub struct Counts {
     pub errors: u64,
     pub discards: u64,
     pub steps_taken: u64,
+    /// Calls whose outcome the standard leaves to the model (fmi2ExitInitializationMode, a
+    /// valid step, a get in initialisation mode or in the error state), made when the
+    /// instance was known good, so that they had to answer fmi2OK.
+    pub known_good: u64,
 }
 
 impl std::ops::AddAssign for Counts {
@@ -52,6 +62,7 @@ impl std::ops::AddAssign for Counts {
         self.errors += other.errors;
         self.discards += other.discards;
         self.steps_taken += other.steps_taken;
+        self.known_good += other.known_good;
     }
 }
 

@@ -24,6 +24,8 @@ pub(super) struct Variable {
     pub(super) initial: Option<Initial>,
     pub(super) min: Option<f64>,
     pub(super) max: Option<f64>,
+    /// The start value of a Real, Integer or Boolean variable (fmi2True is 1).
+    pub(super) start: Option<f64>,
 }
 
 /// The interface the oracle needs: the variables and log categories of the model description.
@@ -74,16 +76,22 @@ impl Interface {
             .variables
             .iter()
             .map(|v| {
-                let (min, max) = match &v.value {
+                let (min, max, start) = match &v.value {
                     VariableValue::Real(r) => {
                         let base = declared(&r.declared_type).and_then(|t| t.real.as_ref());
                         (
                             r.min.or(base.and_then(|b| b.min)),
                             r.max.or(base.and_then(|b| b.max)),
+                            r.start,
                         )
                     }
-                    VariableValue::Integer(i) => (i.min.map(f64::from), i.max.map(f64::from)),
-                    _ => (None, None),
+                    VariableValue::Integer(i) => (
+                        i.min.map(f64::from),
+                        i.max.map(f64::from),
+                        i.start.map(f64::from),
+                    ),
+                    VariableValue::Boolean(b) => (None, None, b.start.map(f64::from)),
+                    VariableValue::String(_) => (None, None, None),
                 };
                 Variable {
                     vr: v.value_reference,
@@ -93,6 +101,7 @@ impl Interface {
                     initial: v.initial,
                     min,
                     max,
+                    start,
                 }
             })
             .collect();
@@ -292,6 +301,11 @@ pub(super) struct Model {
     pub(super) state: State,
     pub(super) time: f64,
     pub(super) stop: Option<f64>,
+    /// Known good: every value given to the instance since it was instantiated or reset is
+    /// [`nominal`]. The model must then accept whatever the standard allows: initialisation
+    /// ends with fmi2OK, a valid step answers fmi2OK, and values can be read in the error
+    /// state (which only an invalid call can have caused).
+    pub(super) good: bool,
 }
 
 impl Model {
@@ -300,6 +314,7 @@ impl Model {
             state: Instantiated,
             time: 0.0,
             stop: None,
+            good: true,
         }
     }
 }
@@ -313,6 +328,32 @@ pub(super) enum Expect {
     OkOrError,
     /// A step the arguments allow: OK, discard (the model ends the run) or a logged error.
     Step,
+}
+
+/// The largest magnitude of an input value the oracle counts as nominal. The kit's inputs are
+/// angles (rad) and angular rates (rad/s): 1 rad is a large rudder angle or heading error,
+/// well inside what every model must take.
+pub(super) const NOMINAL_INPUT: f64 = 1.0;
+
+/// Whether setting `variable` to `value` keeps a known-good instance known good: the value is
+/// the variable's start value, or it is valid and either chooses among the modes an Integer
+/// or Boolean declares or is an input of magnitude at most [`NOMINAL_INPUT`]. Any other
+/// value of a parameter (within its range or not) may be one the model cannot start from or
+/// step with, which the standard lets it refuse.
+pub(super) fn nominal(variable: &Variable, value: f64) -> bool {
+    if variable.start == Some(value) {
+        return true;
+    }
+    match variable.kind {
+        ValueKind::Integer => in_range(variable, value),
+        ValueKind::Boolean => value == 0.0 || value == 1.0,
+        ValueKind::Real => {
+            variable.causality == Causality::Input
+                && in_range(variable, value)
+                && value.abs() <= NOMINAL_INPUT
+        }
+        ValueKind::String => false,
+    }
 }
 
 /// Whether `variable` may be set in `state` (FMI 2.0, the conditions of fmi2SetXXX in each
@@ -346,4 +387,61 @@ pub(super) fn in_range(variable: &Variable, value: f64) -> bool {
     value.is_finite()
         && variable.min.is_none_or(|m| value >= m)
         && variable.max.is_none_or(|m| value <= m)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn variable(kind: ValueKind, causality: Causality, start: Option<f64>) -> Variable {
+        Variable {
+            vr: 0,
+            kind,
+            causality,
+            variability: Variability::Fixed,
+            initial: None,
+            min: Some(-2.0),
+            max: Some(2.0),
+            start,
+        }
+    }
+
+    #[test]
+    fn nominal_values_are_starts_modes_and_small_inputs() {
+        let parameter = variable(ValueKind::Real, Causality::Parameter, Some(0.5));
+        assert!(nominal(&parameter, 0.5));
+        assert!(!nominal(&parameter, 0.25), "another parameter value");
+        let input = variable(ValueKind::Real, Causality::Input, Some(0.0));
+        assert!(nominal(&input, -1.0) && nominal(&input, 0.3));
+        assert!(!nominal(&input, 1.5), "beyond the nominal magnitude");
+        assert!(!nominal(&input, f64::NAN));
+        let mode = variable(ValueKind::Integer, Causality::Parameter, Some(1.0));
+        assert!(nominal(&mode, 2.0));
+        assert!(!nominal(&mode, 3.0), "out of range");
+        let switch = variable(ValueKind::Boolean, Causality::Parameter, None);
+        assert!(nominal(&switch, 1.0) && nominal(&switch, 0.0));
+        assert!(!nominal(&switch, 2.0));
+    }
+
+    #[test]
+    fn the_table_follows_the_standard() {
+        assert_eq!(Function::DoStep.allowed(), &[StepComplete]);
+        assert!(Function::Terminate.allowed_in(StepFailed));
+        assert!(!Function::Terminate.allowed_in(Error));
+        assert!(Function::Reset.allowed_in(Error));
+        assert!(!Function::GetReal.allowed_in(Instantiated));
+        assert!(Function::GetReal.allowed_in(Error));
+        assert!(!Function::SetReal.allowed_in(Terminated));
+        assert!(Function::GetRealStatus.allowed_in(Terminated));
+        assert!(!Function::GetRealStatus.allowed_in(Init));
+        assert!(Function::all().iter().all(|f| match f {
+            Function::ModelExchange(_) | Function::CancelStep => f.allowed().is_empty(),
+            _ => !f.allowed().is_empty(),
+        }));
+        assert_eq!(
+            Function::all().len(),
+            41,
+            "31 Co-Simulation and common, 10 Model Exchange"
+        );
+    }
 }

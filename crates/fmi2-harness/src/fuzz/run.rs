@@ -1,7 +1,7 @@
 //! One sequence's run: the instance, what the oracle knows of it, and the judgement of each
 //! call. The calls themselves, by kind, are in the sibling modules.
 
-use super::oracle::{Expect, Function, Interface, Model, State, Variable, settable};
+use super::oracle::{Expect, Function, Interface, Model, State, Variable, nominal, settable};
 use super::strategy::{Call, Refs, StateRef};
 use super::{Counts, call_without_instance};
 use crate::conformance::Subject;
@@ -70,6 +70,8 @@ pub(super) struct Set<T> {
     pub(super) null_vr: bool,
     pub(super) values: Vec<T>,
     pub(super) valid: bool,
+    /// Every value given to a variable is nominal.
+    pub(super) nominal: bool,
 }
 
 impl<T> Set<T> {
@@ -112,6 +114,18 @@ impl<'a> Run<'a> {
     pub(super) fn live(&self) -> (&'a c::Fmi2Binding, c::fmi2Component) {
         let instance = self.instance.as_ref().expect("live");
         (&self.subject.fmu.library.binding, instance.component)
+    }
+
+    /// What a call the standard allows, with valid arguments, whose outcome the standard
+    /// leaves to the model may answer: fmi2OK when the instance is known good, else
+    /// `otherwise`.
+    pub(super) fn model_dependent(&mut self, otherwise: Expect) -> Expect {
+        if self.model.good {
+            self.counts.known_good += 1;
+            Expect::Ok
+        } else {
+            otherwise
+        }
     }
 
     pub(super) fn allowed(&self, function: Function) -> bool {
@@ -185,17 +199,19 @@ impl<'a> Run<'a> {
         }
     }
 
-    /// The arguments of a set of `kind` and whether the standard lets it succeed: every
-    /// reference valid, every variable settable now, every value `acceptable`.
-    pub(super) fn prepare_set<T: Copy>(
+    /// The arguments of a set of `kind` and the oracle's verdict: whether the standard lets it
+    /// succeed (every reference valid, every variable settable now, every value
+    /// `acceptable`) and whether every value it gives a variable is [`nominal`]. The value
+    /// for the `i`-th reference `vr` is `pick(i, vr)`.
+    pub(super) fn prepare_set<T: Copy + Into<f64>>(
         &self,
         kind: ValueKind,
         refs: &Refs,
-        values: &[T],
+        pick: impl Fn(usize, u32) -> T,
         acceptable: impl Fn(&Variable, &T) -> bool,
     ) -> Set<T> {
         let (vrs, null_vr, variables) = self.resolve(kind, refs);
-        let values: Vec<T> = (0..vrs.len()).map(|i| values[i % values.len()]).collect();
+        let values: Vec<T> = vrs.iter().enumerate().map(|(i, vr)| pick(i, *vr)).collect();
         let valid = vrs.is_empty()
             || (!null_vr
                 && variables.as_ref().is_some_and(|vs| {
@@ -203,11 +219,20 @@ impl<'a> Run<'a> {
                         .zip(&values)
                         .all(|(v, x)| settable(self.model.state, v) && acceptable(v, x))
                 }));
+        // Whatever the status, a value may have reached the model (the standard does not
+        // say that a refused call changes nothing).
+        let nominal = null_vr
+            || vrs.iter().zip(&values).all(|(vr, x)| {
+                self.interface
+                    .find(kind, *vr)
+                    .is_none_or(|v| nominal(v, (*x).into()))
+            });
         Set {
             vrs,
             null_vr,
             values,
             valid,
+            nominal,
         }
     }
 

@@ -87,7 +87,8 @@ pub enum Call {
     },
     SetReal {
         refs: Refs,
-        values: Vec<f64>,
+        /// `None`: the variable's start value (0 where it has none).
+        values: Vec<Option<f64>>,
     },
     SetInteger {
         refs: Refs,
@@ -214,7 +215,7 @@ fn call() -> impl Strategy<Value = Call> {
     let values = prop_oneof![
         4 => (kind(), refs(), prop::bool::weighted(0.05))
             .prop_map(|(kind, refs, null_values)| Call::Get { kind, refs, null_values }),
-        4 => (refs(), prop::collection::vec(number(), 3))
+        4 => (refs(), prop::collection::vec(prop::option::weighted(0.8, number()), 3))
             .prop_map(|(refs, values)| Call::SetReal { refs, values }),
         1 => (refs(), prop::collection::vec(prop_oneof![0..3i32, Just(i32::MIN), Just(i32::MAX), Just(-1)], 3))
             .prop_map(|(refs, values)| Call::SetInteger { refs, values }),

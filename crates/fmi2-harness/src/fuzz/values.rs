@@ -67,9 +67,14 @@ impl Run<'_> {
         let valid = n == 0 || (!null_vr && !null_values && variables.is_some());
         let allowed = self.allowed(function);
         let expect = match self.expect(function, valid) {
-            // In the error state the standard allows gets "for debugging" and says the values
-            // may be meaningless: a model that failed to initialise may have none to give.
-            Expect::Ok if self.model.state == State::Error && n > 0 => Expect::OkOrError,
+            // In initialisation mode outputs are computed from parameters the model has not
+            // yet accepted (fmi2ExitInitializationMode judges them), and in the error state the
+            // standard allows gets "for debugging" and says the values may be meaningless: a
+            // model given parameters it cannot start from may have none to give. A known-good
+            // one has; after initialisation every get must succeed.
+            Expect::Ok if matches!(self.model.state, State::Init | State::Error) && n > 0 => {
+                self.model_dependent(Expect::OkOrError)
+            }
             _ if n == 0 && allowed => Expect::Ok,
             other => other,
         };
@@ -82,45 +87,58 @@ impl Run<'_> {
     /// fmi2SetReal, fmi2SetInteger, fmi2SetBoolean or fmi2SetString.
     pub(super) fn set(&mut self, call: &Call) -> Judged {
         let (b, component) = self.live();
-        let (status, function, valid) = match call {
+        let (status, function, valid, nominal) = match call {
             Call::SetReal { refs, values } => {
-                let set = self.prepare_set(ValueKind::Real, refs, values, |v, x| in_range(v, *x));
+                let start = |vr| {
+                    self.interface
+                        .find(ValueKind::Real, vr)
+                        .and_then(|v| v.start)
+                        .unwrap_or(0.0)
+                };
+                let pick = |i: usize, vr| values[i % values.len()].unwrap_or_else(|| start(vr));
+                let set = self.prepare_set(ValueKind::Real, refs, pick, |v, x| in_range(v, *x));
                 // SAFETY: n references (or NULL) and n values.
                 let status =
                     unsafe { b.fmi2SetReal(component, set.vr_ptr(), set.n(), set.values.as_ptr()) };
-                (status, Function::SetReal, set.valid)
+                (status, Function::SetReal, set.valid, set.nominal)
             }
             Call::SetInteger { refs, values } => {
-                let set = self.prepare_set(ValueKind::Integer, refs, values, |v, x| {
+                let pick = |i: usize, _| values[i % values.len()];
+                let set = self.prepare_set(ValueKind::Integer, refs, pick, |v, x| {
                     in_range(v, f64::from(*x))
                 });
                 // SAFETY: n references (or NULL) and n values.
                 let status = unsafe {
                     b.fmi2SetInteger(component, set.vr_ptr(), set.n(), set.values.as_ptr())
                 };
-                (status, Function::SetInteger, set.valid)
+                (status, Function::SetInteger, set.valid, set.nominal)
             }
             Call::SetBoolean { refs, values } => {
+                let pick = |i: usize, _| values[i % values.len()];
                 let set =
-                    self.prepare_set(ValueKind::Boolean, refs, values, |_, x| *x == 0 || *x == 1);
+                    self.prepare_set(ValueKind::Boolean, refs, pick, |_, x| *x == 0 || *x == 1);
                 // SAFETY: n references (or NULL) and n values.
                 let status = unsafe {
                     b.fmi2SetBoolean(component, set.vr_ptr(), set.n(), set.values.as_ptr())
                 };
-                (status, Function::SetBoolean, set.valid)
+                (status, Function::SetBoolean, set.valid, set.nominal)
             }
             Call::SetString { refs, null_string } => {
-                let (status, valid) = self.set_string(refs, *null_string);
-                (status, Function::SetString, valid)
+                let (status, valid, nominal) = self.set_string(refs, *null_string);
+                (status, Function::SetString, valid, nominal)
             }
             _ => unreachable!("not a set: {call:?}"),
         };
+        if !nominal {
+            self.model.good = false;
+        }
         Judged::new(status, self.expect(function, valid))
     }
 
-    /// fmi2SetString with `n` copies of one string, or of NULL: the status, and whether the
-    /// arguments are valid.
-    fn set_string(&self, refs: &Refs, null_string: bool) -> (c::fmi2Status, bool) {
+    /// fmi2SetString with `n` copies of one string, or of NULL: the status, whether the
+    /// arguments are valid, and whether no String variable was given a value (the oracle
+    /// knows no nominal strings).
+    fn set_string(&self, refs: &Refs, null_string: bool) -> (c::fmi2Status, bool, bool) {
         let (b, component) = self.live();
         let (vrs, null_vr, variables) = self.resolve(ValueKind::String, refs);
         let n = vrs.len();
@@ -144,6 +162,10 @@ impl Run<'_> {
         };
         // SAFETY: n references (or NULL) and n string pointers (NULL on purpose, maybe).
         let status = unsafe { b.fmi2SetString(component, vr_ptr, n, strings.as_ptr()) };
-        (status, valid)
+        let nominal = null_vr
+            || vrs
+                .iter()
+                .all(|vr| self.interface.find(ValueKind::String, *vr).is_none());
+        (status, valid, nominal)
     }
 }
