@@ -480,7 +480,7 @@ macro_rules! conformance_tests {
         }
         #[test]
         fn states_round_trip_at_random_points() {
-            $crate::conformance::states_round_trip_at_random_points(&$subject, 256);
+            $crate::conformance::states_round_trip_at_random_points(&$subject, 256, 1);
         }
         #[test]
         fn many_instances_on_many_threads() {

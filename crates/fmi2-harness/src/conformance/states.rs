@@ -78,18 +78,22 @@ pub fn fmu_states_round_trip(subject: &Subject<'_>) {
 /// on before it is rolled back, and a divisor for the redone step): get, serialise, free,
 /// deserialise and set, in the same instance and in a fresh one, and the continuation is
 /// bit-for-bit the uninterrupted run; rolling back and redoing the step in 2 to 8 smaller
-/// steps works, ends at the same time, and equals a fresh run of the same steps.
-pub fn states_round_trip_at_random_points(subject: &Subject<'_>, cases: u32) {
+/// steps works, ends at the same time, and equals a fresh run of the same steps. `cases`
+/// cases drawn with the fixed `seed`.
+pub fn states_round_trip_at_random_points(subject: &Subject<'_>, cases: u32, seed: u64) {
     use proptest::prelude::*;
-    use proptest::test_runner::{Config, TestCaseError, TestRunner};
+    use proptest::test_runner::{Config, RngAlgorithm, RngSeed, TestCaseError, TestRunner};
     const END: usize = 160;
     let reference = {
         let i = subject.ready("uninterrupted");
         subject.run(&i, 0, END)
     };
+    // A fixed seed, so that the cases (and a failure) are the same on every run.
     let mut runner = TestRunner::new(Config {
         cases,
         failure_persistence: None,
+        rng_algorithm: RngAlgorithm::ChaCha,
+        rng_seed: RngSeed::Fixed(seed),
         ..Config::default()
     });
     let strategy = (1..END - 10, 1..40usize, 2..=8u32);
