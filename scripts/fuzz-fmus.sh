@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Generated FMI call sequences against the three FMUs (crates/fmi2-harness/src/fuzz.rs).
+# Generated FMI call sequences against the three FMUs (crates/fmi2-harness/src/fuzz/).
 #   bash scripts/fuzz-fmus.sh              the long campaign: FMI_FUZZ_CASES (default 1 000 000)
 #                                          sequences per FMU
 #   bash scripts/fuzz-fmus.sh --valgrind   FMI_FUZZ_CASES (default 1 000) sequences per FMU under

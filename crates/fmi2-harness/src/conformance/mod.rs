@@ -237,6 +237,13 @@ fn expect_error(instance: &Instance<'_>, status: c::fmi2Status, what: &str, need
 /// Value references, NULL pointers, non-finite values, step sizes, communication points, stop
 /// time, stale handles: each an error status with a log message that names the problem.
 pub fn bad_arguments_are_errors(subject: &Subject<'_>) {
+    bad_values_and_pointers_are_errors(subject);
+    bad_steps_and_handles_are_errors(subject);
+}
+
+/// Unknown value references, non-finite values, fixed parameters, NULL arrays, foreign FMU
+/// states, unknown log categories.
+fn bad_values_and_pointers_are_errors(subject: &Subject<'_>) {
     let b = &subject.fmu.library.binding;
     let fresh = || subject.ready("arguments");
 
@@ -319,7 +326,12 @@ pub fn bad_arguments_are_errors(subject: &Subject<'_>) {
     let i = fresh();
     let status = i.set_debug_logging(true, &["logNoSuchCategory"]);
     expect_error(&i, status, "unknown log category", "logNoSuchCategory");
+}
 
+/// Step sizes, communication points, the stop time, NULL and stale instance handles.
+fn bad_steps_and_handles_are_errors(subject: &Subject<'_>) {
+    let b = &subject.fmu.library.binding;
+    let fresh = || subject.ready("arguments");
     for (h, needle) in [
         (0.0, "> 0"),
         (-0.1, "> 0"),

@@ -19,7 +19,7 @@ pub fn state_machine_table_through_the_c_abi(subject: &Subject<'_>) {
         State::Error,
     ];
     for state in states {
-        for function in Function::all() {
+        for &function in Function::ALL {
             if function == Function::FreeInstance {
                 continue; // freeing is allowed everywhere an instance exists; tested on drop
             }

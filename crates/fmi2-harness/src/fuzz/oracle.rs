@@ -179,10 +179,38 @@ const SETTABLE: &[State] = &[Instantiated, Init, StepComplete];
 /// Where the status of the last step can be asked (stepInProgress too, never reached here).
 const STATUS: &[State] = &[StepComplete, StepFailed, Terminated];
 
-/// The functions of the FMI 2.0 C API that take an instance, each with the states in which
-/// the standard's Co-Simulation table allows it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Function {
+/// Declares [`Function`] and [`Function::ALL`] from one list of names.
+macro_rules! functions {
+    ($($name:ident),+ $(,)?) => {
+        /// The functions of the FMI 2.0 C API that take an instance, each with the states in
+        /// which the standard's Co-Simulation table allows it.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub enum Function {
+            $($name,)+
+            /// The Model Exchange functions (`which` 0 to 9, as the fuzz calls them).
+            ModelExchange(u8),
+        }
+
+        impl Function {
+            /// Every function, the ten of Model Exchange included.
+            pub const ALL: &[Function] = &[
+                $(Function::$name,)+
+                Function::ModelExchange(0),
+                Function::ModelExchange(1),
+                Function::ModelExchange(2),
+                Function::ModelExchange(3),
+                Function::ModelExchange(4),
+                Function::ModelExchange(5),
+                Function::ModelExchange(6),
+                Function::ModelExchange(7),
+                Function::ModelExchange(8),
+                Function::ModelExchange(9),
+            ];
+        }
+    };
+}
+
+functions![
     SetDebugLogging,
     FreeInstance,
     SetupExperiment,
@@ -214,51 +242,9 @@ pub enum Function {
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
-    /// The Model Exchange functions (`which` as in [`super::call_model_exchange`]).
-    ModelExchange(u8),
-}
+];
 
 impl Function {
-    /// Every function, the ten of Model Exchange included.
-    pub fn all() -> Vec<Function> {
-        use Function::*;
-        let mut all = vec![
-            SetDebugLogging,
-            FreeInstance,
-            SetupExperiment,
-            EnterInitializationMode,
-            ExitInitializationMode,
-            Terminate,
-            Reset,
-            GetReal,
-            GetInteger,
-            GetBoolean,
-            GetString,
-            SetReal,
-            SetInteger,
-            SetBoolean,
-            SetString,
-            GetFMUstate,
-            SetFMUstate,
-            FreeFMUstate,
-            SerializedFMUstateSize,
-            SerializeFMUstate,
-            DeSerializeFMUstate,
-            GetDirectionalDerivative,
-            SetRealInputDerivatives,
-            GetRealOutputDerivatives,
-            DoStep,
-            CancelStep,
-            GetStatus,
-            GetRealStatus,
-            GetIntegerStatus,
-            GetBooleanStatus,
-            GetStringStatus,
-        ];
-        all.extend((0..10).map(ModelExchange));
-        all
-    }
-
     /// The states in which the standard allows the call.
     pub fn allowed(self) -> &'static [State] {
         use Function::*;
@@ -434,12 +420,12 @@ mod tests {
         assert!(!Function::SetReal.allowed_in(Terminated));
         assert!(Function::GetRealStatus.allowed_in(Terminated));
         assert!(!Function::GetRealStatus.allowed_in(Init));
-        assert!(Function::all().iter().all(|f| match f {
+        assert!(Function::ALL.iter().all(|f| match f {
             Function::ModelExchange(_) | Function::CancelStep => f.allowed().is_empty(),
             _ => !f.allowed().is_empty(),
         }));
         assert_eq!(
-            Function::all().len(),
+            Function::ALL.len(),
             41,
             "31 Co-Simulation and common, 10 Model Exchange"
         );
