@@ -12,7 +12,7 @@ use cosim::execution::{Execution, ScenarioEvents};
 use cosim::scenario::{Format, Scenario};
 use cosim::ssp::SystemStructure;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestRunner};
+use proptest::test_runner::{Config, RngSeed, TestRunner};
 use ship_cosim::sweep::Sweep;
 use std::cell::Cell;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -193,9 +193,11 @@ fn mutations() -> impl Strategy<Value = Vec<Mutation>> {
 }
 
 fn runner(cases: u32) -> TestRunner {
+    // A fixed seed, so that the counts the robustness chapter quotes are reproducible.
     TestRunner::new(Config {
         cases,
         failure_persistence: None,
+        rng_seed: RngSeed::Fixed(2002),
         ..Config::default()
     })
 }
