@@ -104,12 +104,27 @@ impl SystemStructure {
     /// - an input (or parameter, or system output) driven by more than one connection.
     pub fn validate(&self) -> Result<(), ValidationErrors> {
         let mut errors = Vec::new();
-        let file = &self.ssd_file;
-        let system = &self.system;
+        check_duplicate_connectors(
+            &self.ssd_file,
+            "the system",
+            &self.system.connectors,
+            &mut errors,
+        );
+        self.check_components(&mut errors);
+        self.check_connections(&mut errors);
+        if errors.is_empty() {
+            Ok(())
+        } else {
+            errors.sort_by_key(validation_position);
+            Err(crate::errors::Errors(errors))
+        }
+    }
 
-        check_duplicate_connectors(file, "the system", &system.connectors, &mut errors);
+    /// Unique names and connectors, FMU components only, sources that resolve to a file.
+    fn check_components(&self, errors: &mut Vec<ValidationError>) {
+        let file = &self.ssd_file;
         let mut first_component: HashMap<&str, Position> = HashMap::new();
-        for component in &system.components {
+        for component in &self.system.components {
             if let Some(&first) = first_component.get(component.name.as_str()) {
                 errors.push(ValidationError::DuplicateComponent {
                     file: file.clone(),
@@ -124,7 +139,7 @@ impl SystemStructure {
                 file,
                 &format!("component {:?}", component.name),
                 &component.connectors,
-                &mut errors,
+                errors,
             );
             if component.kind != FMU_MIME_TYPE {
                 errors.push(ValidationError::UnsupportedComponentType {
@@ -152,7 +167,12 @@ impl SystemStructure {
                 Ok(_) => {}
             }
         }
+    }
 
+    /// Known ends, equal types, kinds that make a direction, and no target driven twice.
+    fn check_connections(&self, errors: &mut Vec<ValidationError>) {
+        let file = &self.ssd_file;
+        let system = &self.system;
         let mut driven: HashMap<Endpoint<'_>, Position> = HashMap::new();
         for connection in &system.connections {
             let start = system.resolve(
@@ -220,13 +240,6 @@ impl SystemStructure {
                     }
                 }
             }
-        }
-
-        if errors.is_empty() {
-            Ok(())
-        } else {
-            errors.sort_by_key(validation_position);
-            Err(crate::errors::Errors(errors))
         }
     }
 
