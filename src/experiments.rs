@@ -176,35 +176,15 @@ pub fn draw_to(
                 title: "command, telemotor and rudder angle",
                 y_label: "angle (deg)",
                 series: vec![
-                    Series {
-                        label: "delta_c",
-                        x: &t,
-                        y: &command,
-                        dashed: true,
-                    },
-                    Series {
-                        label: "delta_t",
-                        x: &t,
-                        y: &telemotor,
-                        dashed: false,
-                    },
-                    Series {
-                        label: "delta",
-                        x: &t,
-                        y: &rudder,
-                        dashed: false,
-                    },
+                    Series::dashed("delta_c", &t, &command),
+                    Series::line("delta_t", &t, &telemotor),
+                    Series::line("delta", &t, &rudder),
                 ],
             },
             Panel {
                 title: "rudder rate",
                 y_label: "rate (deg/s)",
-                series: vec![Series {
-                    label: "d delta / dt",
-                    x: &t,
-                    y: &rate,
-                    dashed: false,
-                }],
+                series: vec![Series::line("d delta / dt", &t, &rate)],
             },
         ];
         for path in paths {
@@ -226,63 +206,28 @@ pub fn draw_to(
             title: "heading and desired heading",
             y_label: "heading (deg)",
             series: vec![
-                Series {
-                    label: "psi_d",
-                    x: &t,
-                    y: &psi_d,
-                    dashed: true,
-                },
-                Series {
-                    label: "psi",
-                    x: &t,
-                    y: &psi,
-                    dashed: false,
-                },
+                Series::dashed("psi_d", &t, &psi_d),
+                Series::line("psi", &t, &psi),
             ],
         },
         Panel {
             title: "command and actual rudder",
             y_label: "rudder (deg)",
             series: vec![
-                Series {
-                    label: "delta_c (command)",
-                    x: &t,
-                    y: &delta_c,
-                    dashed: false,
-                },
-                Series {
-                    label: "delta (actual)",
-                    x: &t,
-                    y: &delta,
-                    dashed: false,
-                },
-                Series {
-                    label: "delta_hat (ANFIS)",
-                    x: &t,
-                    y: &delta_hat,
-                    dashed: true,
-                },
+                Series::line("delta_c (command)", &t, &delta_c),
+                Series::line("delta (actual)", &t, &delta),
+                Series::dashed("delta_hat (ANFIS)", &t, &delta_hat),
             ],
         },
         Panel {
             title: "compensation signal c",
             y_label: "c (deg)",
-            series: vec![Series {
-                label: "c",
-                x: &t,
-                y: &c,
-                dashed: false,
-            }],
+            series: vec![Series::line("c", &t, &c)],
         },
         Panel {
             title: "residual d = delta - delta_hat",
             y_label: "d (deg)",
-            series: vec![Series {
-                label: "d",
-                x: &t,
-                y: &d,
-                dashed: false,
-            }],
+            series: vec![Series::line("d", &t, &d)],
         },
     ];
     for path in paths {

@@ -258,6 +258,19 @@ pub fn draw_figures(
     test: (&[f64], &[f64], &[f64]),
 ) -> Result<(), IdentificationError> {
     let t: Vec<f64> = (0..u.len()).map(|k| k as f64 * SAMPLE_TIME).collect();
+    training_signals_figure(dir, &t, u, y)?;
+    membership_figures(dir, initial, &result.fis)?;
+    training_figure(dir, &t, u, y, result)?;
+    sinusoid_test_figure(dir, test)
+}
+
+/// Fig. 3: the training data.
+fn training_signals_figure(
+    dir: &Path,
+    t: &[f64],
+    u: &[f64],
+    y: &[f64],
+) -> Result<(), IdentificationError> {
     plot::stacked(
         &dir.join("fig3_training_signals.png"),
         "Fig. 3: signals of the training data set",
@@ -266,25 +279,24 @@ pub fn draw_figures(
             Panel {
                 title: "u: commanded rudder angle",
                 y_label: "deg",
-                series: vec![Series {
-                    label: "u",
-                    x: &t,
-                    y: u,
-                    dashed: false,
-                }],
+                series: vec![Series::line("u", t, u)],
             },
             Panel {
                 title: "y: actual rudder angle",
                 y_label: "deg",
-                series: vec![Series {
-                    label: "y",
-                    x: &t,
-                    y,
-                    dashed: false,
-                }],
+                series: vec![Series::line("y", t, y)],
             },
         ],
     )?;
+    Ok(())
+}
+
+/// Fig. 4: the membership functions before and after training.
+fn membership_figures(
+    dir: &Path,
+    initial: &Anfis,
+    trained: &Anfis,
+) -> Result<(), IdentificationError> {
     for (fis, file, title) in [
         (
             initial,
@@ -292,7 +304,7 @@ pub fn draw_figures(
             "Fig. 4(a): initial membership functions (grid partition)",
         ),
         (
-            &result.fis,
+            trained,
             "fig4b_final_mfs.png",
             "Fig. 4(b): final membership functions",
         ),
@@ -333,6 +345,17 @@ pub fn draw_figures(
             .collect();
         plot::stacked(&dir.join(file), title, "input (deg)", &panels)?;
     }
+    Ok(())
+}
+
+/// Fig. 5: the step size, the training error and the one-step-ahead fit.
+fn training_figure(
+    dir: &Path,
+    t: &[f64],
+    u: &[f64],
+    y: &[f64],
+    result: &TrainResult,
+) -> Result<(), IdentificationError> {
     let epochs: Vec<f64> = (1..=result.history.rmse.len()).map(|e| e as f64).collect();
     let (_, one_step, _) = errors(&result.fis, u, y)?;
     let error: Vec<f64> = one_step.iter().zip(y).map(|(a, b)| b - a).collect();
@@ -344,54 +367,40 @@ pub fn draw_figures(
             Panel {
                 title: "(a) step size",
                 y_label: "step size",
-                series: vec![Series {
-                    label: "step size",
-                    x: &epochs,
-                    y: &result.history.step_size,
-                    dashed: false,
-                }],
+                series: vec![Series::line(
+                    "step size",
+                    &epochs,
+                    &result.history.step_size,
+                )],
             },
             Panel {
                 title: "(b) training error",
                 y_label: "RMSE (deg)",
-                series: vec![Series {
-                    label: "RMSE",
-                    x: &epochs,
-                    y: &result.history.rmse,
-                    dashed: false,
-                }],
+                series: vec![Series::line("RMSE", &epochs, &result.history.rmse)],
             },
             Panel {
                 title: "(c) desired and ANFIS output (one step ahead)",
                 y_label: "deg",
                 series: vec![
-                    Series {
-                        label: "desired y",
-                        x: &t,
-                        y,
-                        dashed: false,
-                    },
-                    Series {
-                        label: "ANFIS",
-                        x: &t,
-                        y: &one_step,
-                        dashed: true,
-                    },
+                    Series::line("desired y", t, y),
+                    Series::dashed("ANFIS", t, &one_step),
                 ],
             },
             Panel {
                 title: "(d) identification error",
                 y_label: "deg",
-                series: vec![Series {
-                    label: "y - ANFIS",
-                    x: &t,
-                    y: &error,
-                    dashed: false,
-                }],
+                series: vec![Series::line("y - ANFIS", t, &error)],
             },
         ],
     )?;
-    let (u_test, y_test, free) = test;
+    Ok(())
+}
+
+/// Fig. 6: the identifier run free on a sum of sinusoids.
+fn sinusoid_test_figure(
+    dir: &Path,
+    (u_test, y_test, free): (&[f64], &[f64], &[f64]),
+) -> Result<(), IdentificationError> {
     let t_test: Vec<f64> = (0..u_test.len()).map(|k| k as f64 * SAMPLE_TIME).collect();
     let error: Vec<f64> = free.iter().zip(y_test).map(|(a, b)| b - a).collect();
     plot::stacked(
@@ -403,35 +412,15 @@ pub fn draw_figures(
                 title: "actuator and ANFIS identifier",
                 y_label: "deg",
                 series: vec![
-                    Series {
-                        label: "command u",
-                        x: &t_test,
-                        y: u_test,
-                        dashed: true,
-                    },
-                    Series {
-                        label: "actuator y",
-                        x: &t_test,
-                        y: y_test,
-                        dashed: false,
-                    },
-                    Series {
-                        label: "ANFIS (free run)",
-                        x: &t_test,
-                        y: free,
-                        dashed: false,
-                    },
+                    Series::dashed("command u", &t_test, u_test),
+                    Series::line("actuator y", &t_test, y_test),
+                    Series::line("ANFIS (free run)", &t_test, free),
                 ],
             },
             Panel {
                 title: "identification error",
                 y_label: "deg",
-                series: vec![Series {
-                    label: "y - ANFIS",
-                    x: &t_test,
-                    y: &error,
-                    dashed: false,
-                }],
+                series: vec![Series::line("y - ANFIS", &t_test, &error)],
             },
         ],
     )?;

@@ -353,12 +353,7 @@ fn plot_series(series: &cosim::timeseries::TimeSeries, path: &std::path::Path) -
         .map(|(name, values)| Panel {
             title: name,
             y_label: "",
-            series: vec![Series {
-                label: name,
-                x: &time,
-                y: values,
-                dashed: false,
-            }],
+            series: vec![Series::line(name, &time, values)],
         })
         .collect();
     create_parent(path)?;

@@ -25,6 +25,28 @@ pub struct Series<'a> {
     pub dashed: bool,
 }
 
+impl<'a> Series<'a> {
+    /// A solid curve.
+    pub fn line(label: &'a str, x: &'a [f64], y: &'a [f64]) -> Self {
+        Series {
+            label,
+            x,
+            y,
+            dashed: false,
+        }
+    }
+
+    /// A dashed curve (a desired or estimated value beside a measured one).
+    pub fn dashed(label: &'a str, x: &'a [f64], y: &'a [f64]) -> Self {
+        Series {
+            label,
+            x,
+            y,
+            dashed: true,
+        }
+    }
+}
+
 /// One panel of stacked time plots.
 pub struct Panel<'a> {
     pub title: &'a str,
@@ -371,8 +393,18 @@ fn draw_heat_map<DB: DrawingBackend>(
                 .map_err(e)?;
         }
     }
-    // The colour scale.
-    let mut scale = ChartBuilder::on(&scale_area)
+    draw_colour_scale(&scale_area, map.metric, (lo, hi))
+}
+
+/// The colour scale beside a heat map, from `lo` to `hi`.
+fn draw_colour_scale<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    metric: &str,
+    (lo, hi): (f64, f64),
+) -> DrawResult {
+    use plotters::style::colors::colormaps::ViridisRGB;
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let mut scale = ChartBuilder::on(area)
         .margin_top(40)
         .margin_bottom(54)
         .margin_right(4)
@@ -391,7 +423,7 @@ fn draw_heat_map<DB: DrawingBackend>(
         .configure_mesh()
         .disable_mesh()
         .disable_x_axis()
-        .y_desc(map.metric)
+        .y_desc(metric)
         .axis_desc_style(("sans-serif", 14))
         .y_label_style(("sans-serif", 12))
         .y_labels(8)
@@ -405,7 +437,10 @@ fn draw_heat_map<DB: DrawingBackend>(
                 lo + (hi - lo) * k as f64 / bands as f64,
                 lo + (hi - lo) * (k + 1) as f64 / bands as f64,
             );
-            Rectangle::new([(0.0, a), (1.0, b)], colour(0.5 * (a + b)).filled())
+            Rectangle::new(
+                [(0.0, a), (1.0, b)],
+                ViridisRGB::get_color_normalized(0.5 * (a + b), lo, hi).filled(),
+            )
         }))
         .map_err(e)?;
     Ok(())

@@ -231,7 +231,27 @@ pub fn run(out: &Path, json: Option<&Path>) -> Result<()> {
         bail!("the FMU and the plain model disagree (largest relative difference {worst:e})");
     }
 
-    // Plots: the two turning circles, and the zig-zag heading and rudder.
+    draw(out, &circles, &through_fmu)?;
+    std::fs::write(out.join("manoeuvres.md"), &table)?;
+    if let Some(json) = json {
+        let entries: Vec<String> = figures
+            .iter()
+            .map(|(name, a, _)| format!("  \"{name}\": {a:?}"))
+            .collect();
+        std::fs::write(json, format!("{{\n{}\n}}\n", entries.join(",\n")))?;
+    }
+    print!("{table}");
+    println!("wrote the tracks, plots and table to {}", out.display());
+    std::fs::remove_dir_all(tmp).ok();
+    Ok(())
+}
+
+/// The plots: the two turning circles, and the zig-zag's heading and rudder.
+fn draw(
+    out: &Path,
+    circles: &[(f64, manoeuvres::TurningCircleResult)],
+    through_fmu: &manoeuvres::ZigZagResult,
+) -> Result<()> {
     let tracks: Vec<(String, Vec<f64>, Vec<f64>)> = circles
         .iter()
         .map(|(deg, c)| {
@@ -244,12 +264,7 @@ pub fn run(out: &Path, json: Option<&Path>) -> Result<()> {
         .collect();
     let series: Vec<Series<'_>> = tracks
         .iter()
-        .map(|(label, x, y)| Series {
-            label,
-            x,
-            y,
-            dashed: false,
-        })
+        .map(|(label, x, y)| Series::line(label, x, y))
         .collect();
     plot::track(
         &out.join("turning_circles.png"),
@@ -277,31 +292,10 @@ pub fn run(out: &Path, json: Option<&Path>) -> Result<()> {
             title: "heading and rudder",
             y_label: "angle (deg)",
             series: vec![
-                Series {
-                    label: "psi",
-                    x: &t,
-                    y: &psi,
-                    dashed: false,
-                },
-                Series {
-                    label: "delta",
-                    x: &t,
-                    y: &rudder,
-                    dashed: true,
-                },
+                Series::line("psi", &t, &psi),
+                Series::dashed("delta", &t, &rudder),
             ],
         }],
     )?;
-    std::fs::write(out.join("manoeuvres.md"), &table)?;
-    if let Some(json) = json {
-        let entries: Vec<String> = figures
-            .iter()
-            .map(|(name, a, _)| format!("  \"{name}\": {a:?}"))
-            .collect();
-        std::fs::write(json, format!("{{\n{}\n}}\n", entries.join(",\n")))?;
-    }
-    print!("{table}");
-    println!("wrote the tracks, plots and table to {}", out.display());
-    std::fs::remove_dir_all(tmp).ok();
     Ok(())
 }

@@ -346,12 +346,7 @@ pub fn documentation_figures(identifier: &str, cases: &[Case], dir: &Path) -> Re
                 "Mariner turning circle, rudder 35 deg at 15 kn",
                 "east (m)",
                 "north (m)",
-                &[Series {
-                    label: "track",
-                    x: &east,
-                    y: &north,
-                    dashed: false,
-                }],
+                &[Series::line("track", &east, &north)],
             )?;
             Ok(vec![Figure {
                 file,
