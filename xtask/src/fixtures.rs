@@ -137,24 +137,7 @@ fn compile(root: &Path, fixture: &Fixture, headers: &Path, library: &Path) -> Re
 /// checks, and name the fixture's identifier.
 fn pack(root: &Path, fixture: &Fixture, library: &Path, path: &Path) -> Result<()> {
     let xml_path = root.join(fixture.folder).join("modelDescription.xml");
-    let xml =
-        std::fs::read(&xml_path).with_context(|| format!("cannot read {}", xml_path.display()))?;
-    let description = model_description::read(&xml_path)?;
-    let problems = model_description::check::problems(&description);
-    if !problems.is_empty() {
-        bail!(
-            "{} has problems:\n  {}",
-            xml_path.display(),
-            problems.join("\n  ")
-        );
-    }
-    if description.model_identifier() != Some(fixture.identifier) {
-        bail!(
-            "{}: modelIdentifier is not {}",
-            xml_path.display(),
-            fixture.identifier
-        );
-    }
+    let (xml, _) = crate::fmus::checked_description(&xml_path, fixture.identifier)?;
     let binary =
         std::fs::read(library).with_context(|| format!("cannot read {}", library.display()))?;
     let file =

@@ -83,17 +83,14 @@ pub fn package(debug: bool, only: &[String]) -> Result<()> {
     Ok(())
 }
 
-pub fn target_dir(root: &Path) -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from)
-}
-
-fn pack(root: &Path, fmu: &FmuSpec, library: &Path, path: &Path) -> Result<()> {
-    let xml_path = root
-        .join("model-descriptions")
-        .join(format!("{}.xml", fmu.identifier));
+/// A model description's bytes and content, read, checked, and naming `identifier`.
+pub fn checked_description(
+    xml_path: &Path,
+    identifier: &str,
+) -> Result<(Vec<u8>, model_description::ModelDescription)> {
     let xml =
-        std::fs::read(&xml_path).with_context(|| format!("cannot read {}", xml_path.display()))?;
-    let description = model_description::read(&xml_path)?;
+        std::fs::read(xml_path).with_context(|| format!("cannot read {}", xml_path.display()))?;
+    let description = model_description::read(xml_path)?;
     let problems = model_description::check::problems(&description);
     if !problems.is_empty() {
         bail!(
@@ -102,13 +99,24 @@ fn pack(root: &Path, fmu: &FmuSpec, library: &Path, path: &Path) -> Result<()> {
             problems.join("\n  ")
         );
     }
-    if description.model_identifier() != Some(fmu.identifier) {
+    if description.model_identifier() != Some(identifier) {
         bail!(
-            "{}: modelIdentifier is not {}",
-            xml_path.display(),
-            fmu.identifier
+            "{}: modelIdentifier is not {identifier}",
+            xml_path.display()
         );
     }
+    Ok((xml, description))
+}
+
+pub fn target_dir(root: &Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from)
+}
+
+fn pack(root: &Path, fmu: &FmuSpec, library: &Path, path: &Path) -> Result<()> {
+    let xml_path = root
+        .join("model-descriptions")
+        .join(format!("{}.xml", fmu.identifier));
+    let (xml, description) = checked_description(&xml_path, fmu.identifier)?;
     let binary =
         std::fs::read(library).with_context(|| format!("cannot read {}", library.display()))?;
 
