@@ -69,10 +69,6 @@ impl Modifiers {
         }
     }
 
-    pub(crate) fn is_bias(&self, index: usize) -> bool {
-        matches!(self.on_links[index], Some(Modifier::Bias(_)))
-    }
-
     /// The value an event's modifier puts on the target of link `index`, which transferred
     /// `value`; `None` if the target is not modified.
     pub(crate) fn link_value(&self, index: usize, value: f64) -> Option<Value> {

@@ -167,7 +167,9 @@ impl Connections {
     }
 
     /// Writes the modified value of link `index` into its target, if the target is modified:
-    /// for a modifier an event has just put on it.
+    /// for a modifier an event has just put on it. Before the first transfer there is no
+    /// connection value to modify, and nothing is written: the first transfer writes the
+    /// modified value.
     pub(crate) fn apply_modifier(
         &mut self,
         index: usize,
@@ -178,13 +180,10 @@ impl Connections {
         let link = &self.links[index];
         let target = link.to.slave;
         let slave = &mut slaves[target];
-        let transferred = match self.last_transfer[index] {
-            // Before the first transfer there is no connection value yet: the target's own.
-            value if value.is_nan() && modifiers.is_bias(index) => {
-                timed(timings, target, || slave.get(&link.to.variable))?.as_f64()
-            }
-            value => value,
-        };
+        let transferred = self.last_transfer[index];
+        if transferred.is_nan() {
+            return Ok(());
+        }
         match modifiers.link_value(index, transferred) {
             Some(value) => timed(timings, target, || slave.set(&link.to.variable, &value)),
             None => Ok(()),
