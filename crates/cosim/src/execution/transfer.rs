@@ -149,21 +149,20 @@ impl Connections {
     }
 
     /// Moves the values of the connections into `target` from the current outputs of its
-    /// sources (a Gauss-Seidel step, before `target` steps). True if any value changed.
+    /// sources (a Gauss-Seidel step, before `target` steps).
     pub(crate) fn transfer_into(
         &mut self,
         target: usize,
         slaves: &mut [Slave],
         modifiers: &Modifiers,
         timings: &mut Option<Timings>,
-    ) -> Result<bool, SlaveError> {
-        let mut changed = false;
+    ) -> Result<(), SlaveError> {
         for batch in &mut self.inbound[target].from_sources {
-            changed |= read(batch, slaves, &self.links, &mut self.last_transfer, timings)?;
+            read(batch, slaves, &self.links, &mut self.last_transfer, timings)?;
         }
         self.write_reals(target, slaves, modifiers, timings)?;
-        changed |= self.transfer_others(target, slaves, modifiers, timings)?;
-        Ok(changed)
+        self.transfer_others(target, slaves, modifiers, timings)?;
+        Ok(())
     }
 
     /// Writes the modified value of link `index` into its target, if the target is modified:
