@@ -41,5 +41,6 @@ pub mod manoeuvres;
 pub mod model;
 mod sim;
 
-pub use model::{HullParams, ParamError, mss_derivative, total_speed};
+pub use model::{HullParams, mss_derivative, total_speed};
+pub use model_params::ParameterError;
 pub use sim::{DEFAULT_INTEGRATOR_STEP, InitialConditions, Mariner, RudderMode};

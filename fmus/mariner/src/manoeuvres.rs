@@ -9,10 +9,11 @@
 //! MSS's own examples and in a real trial, where the figures are counted from the execute
 //! (the moment the order is given, `t = 0`).
 
+use model_params::{ParameterError, non_zero, positive};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::model::{DEG, HullParams, ParamError, check_positive, hull_derivative, idx};
+use crate::model::{DEG, HullParams, hull_derivative, idx};
 use crate::sim::{DEFAULT_INTEGRATOR_STEP, InitialConditions, Mariner, RudderMode};
 
 /// Settings shared by the trials.
@@ -57,7 +58,7 @@ impl Default for TrialConfig {
 pub enum TrialError {
     /// A parameter or argument is invalid.
     #[error(transparent)]
-    Param(#[from] ParamError),
+    Param(#[from] ParameterError),
     /// The trial did not reach `what` within `max_time`.
     #[error("trial did not reach {what} within max_time = {max_time} s")]
     NotReached {
@@ -199,33 +200,15 @@ pub struct Trim {
     pub sway: f64,
 }
 
-fn check_config(config: &TrialConfig) -> Result<(), ParamError> {
+fn check_config(config: &TrialConfig) -> Result<(), ParameterError> {
     config.params.validate()?;
-    check_positive("integrator_step", config.integrator_step)?;
-    check_positive("sample_step", config.sample_step)?;
-    check_positive("max_time", config.max_time)?;
+    positive("integrator_step", config.integrator_step)?;
+    positive("sample_step", config.sample_step)?;
+    positive("max_time", config.max_time)?;
     Ok(())
 }
 
-fn nonzero_angle(name: &'static str, value: f64) -> Result<(), ParamError> {
-    if !value.is_finite() {
-        return Err(ParamError::Invalid {
-            name,
-            value,
-            reason: "must be finite",
-        });
-    }
-    if value == 0.0 {
-        return Err(ParamError::Invalid {
-            name,
-            value,
-            reason: "must be non-zero",
-        });
-    }
-    Ok(())
-}
-
-fn start(config: &TrialConfig) -> Result<Mariner, ParamError> {
+fn start(config: &TrialConfig) -> Result<Mariner, ParameterError> {
     Mariner::new(
         config.params,
         config.mode,
@@ -268,10 +251,10 @@ pub fn turning_circle_on(
     rudder: f64,
     config: &TrialConfig,
 ) -> Result<TurningCircleResult, TrialError> {
-    nonzero_angle("rudder", rudder)?;
+    non_zero("rudder", rudder)?;
     let (w0, w1) = (config.steady_window_start, config.steady_window_end);
     if !(w0.is_finite() && w1.is_finite() && w0 >= 180.0 * DEG && w1 > w0) {
-        return Err(ParamError::Invalid {
+        return Err(ParameterError::OutOfRange {
             name: "steady_window_start",
             value: w0,
             reason: "steady window must satisfy 180 deg <= start < end, finite",
@@ -372,8 +355,8 @@ pub fn zigzag_on(
     heading_switch: f64,
     config: &TrialConfig,
 ) -> Result<ZigZagResult, TrialError> {
-    nonzero_angle("rudder", rudder)?;
-    nonzero_angle("heading_switch", heading_switch)?;
+    non_zero("rudder", rudder)?;
+    non_zero("heading_switch", heading_switch)?;
     let wanted = config.zigzag_overshoots.max(2);
     let switch = heading_switch.abs();
 

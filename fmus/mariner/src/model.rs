@@ -1,7 +1,7 @@
 //! Hull parameters, hydrodynamic coefficients and the state derivative of the Mariner model.
 
+use model_params::{ParameterError, at_most, positive};
 use serde::{Deserialize, Serialize};
-use thiserror::Error;
 
 /// Degrees to radians.
 pub(crate) const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -22,60 +22,6 @@ pub mod idx {
     pub const PSI: usize = 5;
     /// Rudder angle state in the MSS internal sign (rad); the API rudder angle is its negative.
     pub const DELTA: usize = 6;
-}
-
-/// Invalid parameter, naming the parameter.
-#[derive(Debug, Clone, PartialEq, Error)]
-pub enum ParamError {
-    /// `name` has value `value`, which is not allowed because of `reason`.
-    #[error("invalid parameter `{name}` = {value}: {reason}")]
-    Invalid {
-        /// Name of the offending parameter (field name).
-        name: &'static str,
-        /// The rejected value.
-        value: f64,
-        /// Why it was rejected.
-        reason: &'static str,
-    },
-}
-
-impl ParamError {
-    /// The name of the rejected parameter.
-    pub fn name(&self) -> &'static str {
-        match self {
-            ParamError::Invalid { name, .. } => name,
-        }
-    }
-}
-
-pub(crate) fn check_positive(name: &'static str, value: f64) -> Result<(), ParamError> {
-    if !value.is_finite() {
-        return Err(ParamError::Invalid {
-            name,
-            value,
-            reason: "must be finite",
-        });
-    }
-    if value <= 0.0 {
-        return Err(ParamError::Invalid {
-            name,
-            value,
-            reason: "must be positive",
-        });
-    }
-    Ok(())
-}
-
-pub(crate) fn check_finite(name: &'static str, value: f64) -> Result<(), ParamError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(ParamError::Invalid {
-            name,
-            value,
-            reason: "must be finite",
-        })
-    }
 }
 
 /// Main dimensions and rudder limits of the hull.
@@ -109,18 +55,17 @@ impl Default for HullParams {
 impl HullParams {
     /// Checks that every parameter is finite and positive, and that the rudder limit is at
     /// most 90 deg. The error names the first offending parameter.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        check_positive("length", self.length)?;
-        check_positive("design_speed_u0", self.design_speed_u0)?;
-        check_positive("rudder_limit", self.rudder_limit)?;
-        if self.rudder_limit > std::f64::consts::FRAC_PI_2 {
-            return Err(ParamError::Invalid {
-                name: "rudder_limit",
-                value: self.rudder_limit,
-                reason: "must not exceed pi/2 rad (90 deg)",
-            });
-        }
-        check_positive("rudder_rate_limit", self.rudder_rate_limit)?;
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        positive("length", self.length)?;
+        positive("design_speed_u0", self.design_speed_u0)?;
+        positive("rudder_limit", self.rudder_limit)?;
+        at_most(
+            "rudder_limit",
+            self.rudder_limit,
+            std::f64::consts::FRAC_PI_2,
+            "must not exceed pi/2 rad (90 deg)",
+        )?;
+        positive("rudder_rate_limit", self.rudder_rate_limit)?;
         Ok(())
     }
 }

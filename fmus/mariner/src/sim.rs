@@ -1,11 +1,9 @@
 //! The [`Mariner`] simulation type: fixed-step RK4 with the rudder input held over a step.
 
+use model_params::{ParameterError, finite, positive};
 use serde::{Deserialize, Serialize};
 
-use crate::model::{
-    HullParams, ParamError, check_finite, check_positive, hull_derivative, idx, servo_rate,
-    total_speed,
-};
+use crate::model::{HullParams, hull_derivative, idx, servo_rate, total_speed};
 
 /// Default internal integrator step (s).
 pub const DEFAULT_INTEGRATOR_STEP: f64 = 0.05;
@@ -46,17 +44,17 @@ pub struct InitialConditions {
 
 impl InitialConditions {
     /// Checks that all values are finite and the resulting total speed is positive.
-    pub fn validate(&self, params: &HullParams) -> Result<(), ParamError> {
-        check_finite("heading", self.heading)?;
-        check_finite("north", self.north)?;
-        check_finite("east", self.east)?;
-        check_finite("surge", self.surge)?;
-        check_finite("sway", self.sway)?;
-        check_finite("yaw_rate", self.yaw_rate)?;
-        check_finite("rudder", self.rudder)?;
+    pub fn validate(&self, params: &HullParams) -> Result<(), ParameterError> {
+        finite("heading", self.heading)?;
+        finite("north", self.north)?;
+        finite("east", self.east)?;
+        finite("surge", self.surge)?;
+        finite("sway", self.sway)?;
+        finite("yaw_rate", self.yaw_rate)?;
+        finite("rudder", self.rudder)?;
         let speed = (params.design_speed_u0 + self.surge).hypot(self.sway);
         if speed <= 0.0 {
-            return Err(ParamError::Invalid {
+            return Err(ParameterError::OutOfRange {
                 name: "surge",
                 value: self.surge,
                 reason: "total speed sqrt((U0+surge)^2 + sway^2) must be positive",
@@ -110,10 +108,10 @@ impl Mariner {
         init: InitialConditions,
         integrator_step: f64,
         start_time: f64,
-    ) -> Result<Self, ParamError> {
+    ) -> Result<Self, ParameterError> {
         params.validate()?;
-        check_positive("integrator_step", integrator_step)?;
-        check_finite("start_time", start_time)?;
+        positive("integrator_step", integrator_step)?;
+        finite("start_time", start_time)?;
         init.validate(&params)?;
         Ok(Self {
             params,

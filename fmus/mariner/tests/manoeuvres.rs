@@ -222,7 +222,7 @@ fn zigzag_port_first_and_servo() {
 fn trial_errors() {
     let c = TrialConfig::default();
     let name = |e: TrialError| match e {
-        TrialError::Param(p) => p.name(),
+        TrialError::Param(p) => p.parameter(),
         other => panic!("unexpected {other:?}"),
     };
     assert_eq!(name(turning_circle(0.0, &c).unwrap_err()), "rudder");

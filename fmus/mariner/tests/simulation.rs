@@ -313,7 +313,7 @@ fn serde_round_trip_continues_bit_identically() {
 fn parameter_validation_names_the_parameter() {
     let good = HullParams::default();
     assert!(good.validate().is_ok());
-    let bad = |p: HullParams| p.validate().unwrap_err().name();
+    let bad = |p: HullParams| p.validate().unwrap_err().parameter();
     assert_eq!(
         bad(HullParams {
             length: 0.0,
@@ -378,10 +378,13 @@ fn parameter_validation_names_the_parameter() {
     let ic = InitialConditions::default();
     assert!(new(good, ic, 0.05, 0.0).is_ok());
     for h in [0.0, -0.05, f64::NAN, f64::INFINITY] {
-        assert_eq!(new(good, ic, h, 0.0).unwrap_err().name(), "integrator_step");
+        assert_eq!(
+            new(good, ic, h, 0.0).unwrap_err().parameter(),
+            "integrator_step"
+        );
     }
     assert_eq!(
-        new(good, ic, 0.05, f64::NAN).unwrap_err().name(),
+        new(good, ic, 0.05, f64::NAN).unwrap_err().parameter(),
         "start_time"
     );
     assert_eq!(
@@ -395,7 +398,7 @@ fn parameter_validation_names_the_parameter() {
             0.0
         )
         .unwrap_err()
-        .name(),
+        .parameter(),
         "rudder_rate_limit"
     );
     let nan_heading = InitialConditions {
@@ -403,7 +406,7 @@ fn parameter_validation_names_the_parameter() {
         ..ic
     };
     assert_eq!(
-        new(good, nan_heading, 0.05, 0.0).unwrap_err().name(),
+        new(good, nan_heading, 0.05, 0.0).unwrap_err().parameter(),
         "heading"
     );
     let inf_rudder = InitialConditions {
@@ -411,9 +414,12 @@ fn parameter_validation_names_the_parameter() {
         ..ic
     };
     assert_eq!(
-        new(good, inf_rudder, 0.05, 0.0).unwrap_err().name(),
+        new(good, inf_rudder, 0.05, 0.0).unwrap_err().parameter(),
         "rudder"
     );
     let stopped = InitialConditions { surge: -U0, ..ic };
-    assert_eq!(new(good, stopped, 0.05, 0.0).unwrap_err().name(), "surge");
+    assert_eq!(
+        new(good, stopped, 0.05, 0.0).unwrap_err().parameter(),
+        "surge"
+    );
 }

@@ -7,9 +7,10 @@
 //! the heading error that finds the trim rudder the asymmetric Mariner hull needs on a straight
 //! course (about -1.1 deg). See [`FuzzyAutopilot`] for the rule base.
 
+use model_params::{ParameterError, at_most, non_negative, positive};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{RcsError, non_negative, positive};
+use crate::error::RcsError;
 
 /// Number of linguistic labels per variable: NB, NM, NS, ZE, PS, PM, PB.
 pub const LABELS: usize = 7;
@@ -114,11 +115,12 @@ impl AutopilotParams {
         positive("output_levels[1]", pm)?;
         positive("output_levels[2]", pb)?;
         if !(ps < pm && pm < pb) {
-            return Err(RcsError::OutOfRange {
+            return Err(ParameterError::OutOfRange {
                 name: "output_levels",
                 value: pm,
                 reason: "levels of PS, PM, PB must be strictly increasing",
-            });
+            }
+            .into());
         }
         non_negative("integral_gain_per_s", self.integral_gain_per_s)?;
         non_negative("integral_limit_deg", self.integral_limit_deg)?;
@@ -128,13 +130,12 @@ impl AutopilotParams {
             self.integral_approach_rate_deg_s,
         )?;
         positive("hard_over_deg", self.hard_over_deg)?;
-        if self.hard_over_deg > 90.0 {
-            return Err(RcsError::OutOfRange {
-                name: "hard_over_deg",
-                value: self.hard_over_deg,
-                reason: "a rudder limit must not exceed 90 deg",
-            });
-        }
+        at_most(
+            "hard_over_deg",
+            self.hard_over_deg,
+            90.0,
+            "a rudder limit must not exceed 90 deg",
+        )?;
         Ok(())
     }
 

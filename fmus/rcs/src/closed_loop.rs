@@ -9,7 +9,9 @@ use steering_gear::{Faults, SteeringGear, SteeringGearParams};
 use crate::autopilot::wrap_deg;
 use crate::compensator::CompensatorKind;
 use crate::controller::{RcsConfig, RcsController, RcsInputs, ResidualScheme};
-use crate::error::{RcsError, finite, positive};
+use model_params::{ParameterError, finite, positive};
+
+use crate::error::RcsError;
 
 /// The paper's compensator switches (Fig. 11) as one choice.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -147,11 +149,12 @@ impl Scenario {
         finite("course_change_deg", self.course_change_deg)?;
         positive("duration_s", self.duration_s)?;
         if self.plant_substeps == 0 {
-            return Err(RcsError::OutOfRange {
+            return Err(ParameterError::OutOfRange {
                 name: "plant_substeps",
                 value: 0.0,
                 reason: "at least one plant step per sample",
-            });
+            }
+            .into());
         }
         self.metrics.validate()?;
         self.config.validate()
@@ -215,7 +218,8 @@ pub fn run(scenario: &Scenario, fis: &Anfis) -> Result<RunResult, RcsError> {
         InitialConditions::default(),
         DEFAULT_INTEGRATOR_STEP,
         0.0,
-    )?;
+    )
+    .map_err(RcsError::Hull)?;
     let psi_d = scenario.course_change_deg.to_radians();
     let n_samples = (scenario.duration_s / ts - 1e-9).ceil() as usize;
     let substeps = scenario.plant_substeps;
@@ -284,7 +288,8 @@ impl MetricOptions {
     /// The first offending field.
     pub fn validate(&self) -> Result<(), RcsError> {
         positive("steady_window_s", self.steady_window_s)?;
-        positive("reversal_threshold_deg", self.reversal_threshold_deg)
+        positive("reversal_threshold_deg", self.reversal_threshold_deg)?;
+        Ok(())
     }
 }
 

@@ -42,9 +42,10 @@
 //! 5. **Bound:** `|c| <= bound_deg`. A compensation of more than a few degrees means the fault
 //!    is beyond what a command offset can repair.
 
+use model_params::{non_negative, positive};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{RcsError, non_negative, positive};
+use crate::error::RcsError;
 
 /// Which compensator law (the paper's "Compensator Selector", Fig. 11).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]

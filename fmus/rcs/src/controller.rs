@@ -7,7 +7,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::autopilot::{AutopilotParams, FuzzyAutopilot};
 use crate::compensator::{Compensator, CompensatorParams, CompensatorSample};
-use crate::error::{RcsError, positive};
+use model_params::positive;
+
+use crate::error::RcsError;
 use crate::identifier::{ActuatorModel, check_identifier};
 
 /// Sample time the shipped identifier was trained at, s.
@@ -169,7 +171,7 @@ impl RcsController {
     pub fn new(config: RcsConfig, fis: Anfis) -> Result<Self, RcsError> {
         config.validate()?;
         check_identifier(&fis)?;
-        reference_hull(InitialConditions::default())?;
+        reference_hull(InitialConditions::default()).map_err(RcsError::Hull)?;
         let fc1 = FuzzyAutopilot::new(config.autopilot, config.ts)?;
         let fc2 = fc1.clone();
         Ok(Self {
@@ -349,7 +351,7 @@ impl LowerLoop {
     }
 }
 
-fn reference_hull(init: InitialConditions) -> Result<Mariner, mariner::ParamError> {
+fn reference_hull(init: InitialConditions) -> Result<Mariner, mariner::ParameterError> {
     Mariner::new(
         HullParams::default(),
         RudderMode::Direct,

@@ -88,3 +88,4 @@ pub use controller::{
 };
 pub use error::RcsError;
 pub use identifier::ActuatorModel;
+pub use model_params::ParameterError;

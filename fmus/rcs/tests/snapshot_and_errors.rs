@@ -5,8 +5,8 @@ mod common;
 use anfis::{Anfis, TrainingData};
 use mariner::{DEFAULT_INTEGRATOR_STEP, HullParams, InitialConditions, Mariner, RudderMode};
 use rcs::{
-    AutopilotParams, CompensatorParams, RcsConfig, RcsController, RcsError, RcsInputs,
-    ResidualScheme, Scenario,
+    AutopilotParams, CompensatorParams, ParameterError, RcsConfig, RcsController, RcsError,
+    RcsInputs, ResidualScheme, Scenario,
 };
 use steering_gear::{SteeringGear, SteeringGearParams};
 
@@ -160,10 +160,10 @@ fn bad_autopilot_parameters_name_the_field() {
             ..AutopilotParams::default()
         }
         .validate(),
-        Err(RcsError::NotPositive {
+        Err(RcsError::Parameter(ParameterError::NotPositive {
             name: "error_scale_deg",
             ..
-        })
+        }))
     ));
 }
 
@@ -178,10 +178,10 @@ fn bad_compensator_and_controller_settings_are_typed_errors() {
     assert!(
         matches!(
             err,
-            RcsError::Negative {
+            RcsError::Parameter(ParameterError::Negative {
                 name: "gain_c2",
                 ..
-            }
+            })
         ),
         "{err}"
     );
@@ -223,7 +223,10 @@ fn bad_compensator_and_controller_settings_are_typed_errors() {
     };
     let err = RcsController::new(config, common::identifier()).unwrap_err();
     assert!(
-        matches!(err, RcsError::NotPositive { name: "ts", .. }),
+        matches!(
+            err,
+            RcsError::Parameter(ParameterError::NotPositive { name: "ts", .. })
+        ),
         "{err}"
     );
 }

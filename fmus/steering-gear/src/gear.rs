@@ -1,8 +1,9 @@
 //! The steering gear state and its exact event-locating integrator.
 
+use model_params::finite;
 use serde::{Deserialize, Serialize};
 
-use crate::params::{Faults, ParamError, SteeringGearParams, finite};
+use crate::params::{Faults, ParamError, SteeringGearParams};
 
 /// Upper bound on events handled inside one step. The structure of the dynamics allows at most
 /// about a dozen (one relay switch-off, two fault instants, two band crossings per constant-gain

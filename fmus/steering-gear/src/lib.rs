@@ -76,6 +76,7 @@ mod gear;
 mod params;
 
 pub use gear::SteeringGear;
+pub use model_params::ParameterError;
 pub use params::{Faults, ParamError, RelayConvention, SteeringGearParams};
 
 /// Converts an angle given in degrees to radians: `deg(35.0)` reads "35 degrees".

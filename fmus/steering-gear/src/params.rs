@@ -1,5 +1,6 @@
 //! Parameters, faults and their validation.
 
+use model_params::{ParameterError, finite, non_negative, positive};
 use serde::{Deserialize, Serialize};
 
 /// How the dead band `DB` and hysteresis `H` of the telemotor relay map onto its switching
@@ -72,10 +73,11 @@ impl SteeringGearParams {
         // K2 = N / PB can underflow or overflow even when both are valid.
         let k2 = self.k2();
         if !(k2.is_finite() && k2 > 0.0) {
-            return Err(ParamError::NotPositive {
+            return Err(ParameterError::NotPositive {
                 name: "max_rudder_rate / proportional_band",
                 value: k2,
-            });
+            }
+            .into());
         }
         Ok(())
     }
@@ -173,30 +175,9 @@ impl Faults {
 /// An invalid parameter, fault or start value. Each variant names the offending field.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ParamError {
-    /// The value is NaN or infinite.
-    #[error("`{name}` must be finite, got {value}")]
-    NotFinite {
-        /// Field name.
-        name: &'static str,
-        /// Offending value.
-        value: f64,
-    },
-    /// The value must be strictly positive.
-    #[error("`{name}` must be > 0, got {value}")]
-    NotPositive {
-        /// Field name.
-        name: &'static str,
-        /// Offending value.
-        value: f64,
-    },
-    /// The value must be non-negative.
-    #[error("`{name}` must be >= 0, got {value}")]
-    Negative {
-        /// Field name.
-        name: &'static str,
-        /// Offending value.
-        value: f64,
-    },
+    /// A value that is not finite, not positive or negative where it must not be.
+    #[error(transparent)]
+    Parameter(#[from] ParameterError),
     /// `dead_band` and `hysteresis` give thresholds violating `a_on > a_off >= 0` under the
     /// chosen `relay_convention` (for both conventions: `0 < hysteresis <= dead_band`).
     #[error(
@@ -219,38 +200,10 @@ impl ParamError {
     #[must_use]
     pub fn parameter(&self) -> &'static str {
         match self {
-            Self::NotFinite { name, .. }
-            | Self::NotPositive { name, .. }
-            | Self::Negative { name, .. } => name,
+            Self::Parameter(error) => error.parameter(),
             Self::RelayThresholds { .. } => "dead_band/hysteresis",
             Self::RelayState(_) => "relay_state",
         }
-    }
-}
-
-pub(crate) fn finite(name: &'static str, value: f64) -> Result<(), ParamError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(ParamError::NotFinite { name, value })
-    }
-}
-
-fn positive(name: &'static str, value: f64) -> Result<(), ParamError> {
-    finite(name, value)?;
-    if value > 0.0 {
-        Ok(())
-    } else {
-        Err(ParamError::NotPositive { name, value })
-    }
-}
-
-fn non_negative(name: &'static str, value: f64) -> Result<(), ParamError> {
-    finite(name, value)?;
-    if value >= 0.0 {
-        Ok(())
-    } else {
-        Err(ParamError::Negative { name, value })
     }
 }
 

@@ -2,7 +2,8 @@
 
 use approx::assert_abs_diff_eq;
 use steering_gear::{
-    Faults, ParamError, RelayConvention, SteeringGear, SteeringGearParams, deg, to_deg,
+    Faults, ParamError, ParameterError, RelayConvention, SteeringGear, SteeringGearParams, deg,
+    to_deg,
 };
 
 fn gear_with(params: SteeringGearParams, faults: Faults) -> SteeringGear {
@@ -618,10 +619,10 @@ fn invalid_parameters_are_named() {
     assert_eq!(err.parameter(), "start_time");
     assert!(matches!(
         SteeringGear::new(p, Faults::NONE, 0.0, 0.0, f64::INFINITY),
-        Err(ParamError::NotFinite {
+        Err(ParamError::Parameter(ParameterError::NotFinite {
             name: "rudder0",
             ..
-        })
+        }))
     ));
     assert!(err.to_string().contains("start_time"));
 }

@@ -32,7 +32,7 @@
 
 use fmi2_export::{Events, Experiment, Fmu, InstantiationContext, ModelError, StepOutcome};
 use mariner::{
-    DEFAULT_INTEGRATOR_STEP, HullParams, InitialConditions, Mariner, ParamError, RudderMode,
+    DEFAULT_INTEGRATOR_STEP, HullParams, InitialConditions, Mariner, ParameterError, RudderMode,
 };
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
@@ -75,13 +75,10 @@ fn fmi_name(model_name: &'static str) -> &'static str {
     }
 }
 
-fn model_error(error: ParamError) -> ModelError {
-    let ParamError::Invalid {
-        name,
-        value,
-        reason,
-    } = error;
-    ModelError::new(format!("parameter {} = {value}: {reason}", fmi_name(name)))
+/// The model's error with the parameter under its FMI name, e.g. "parameter `u_start` = ...".
+fn model_error(error: ParameterError) -> ModelError {
+    let error = error.renamed(fmi_name(error.parameter()));
+    ModelError::new(format!("parameter {error}"))
 }
 
 impl MarinerFmu {

@@ -327,7 +327,10 @@ fn exit_init_error(settings: &[(u32, f64)]) -> String {
 fn bad_parameters_fail_initialisation_naming_the_parameter() {
     // A start state with no speed through the water: each value is valid, together not.
     let message = exit_init_error(&[(U_START, -DESIGN_SPEED)]);
-    assert!(message.contains("u_start"), "{message}");
+    assert!(
+        message.contains("`u_start`") && message.contains("total speed"),
+        "{message}"
+    );
     // Values that must be positive have a positive min: the setter refuses zero already (a
     // zero or subnormal integrator step would make one step run for ever).
     for (vr, name) in [
