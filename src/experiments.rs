@@ -7,7 +7,7 @@ use crate::plot::{self, Panel, Series};
 use crate::results::TimeSeries;
 use crate::scenario::Scenario;
 use crate::ssp::SystemStructure;
-use rcs::{LoopSample, MetricOptions, Metrics};
+use closed_loop::{LoopSample, MetricOptions, Metrics};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 

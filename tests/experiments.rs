@@ -4,7 +4,7 @@
 use ship_cosim::experiments::{self, CLOSED_LOOP_VARIABLES};
 use std::path::Path;
 
-fn run(id: &str) -> rcs::Metrics {
+fn run(id: &str) -> closed_loop::Metrics {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("experiments")
         .join(id);

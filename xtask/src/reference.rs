@@ -126,7 +126,7 @@ fn identifier() -> Result<anfis::Anfis> {
 /// The measurements of the paper's run B6-2 (faults, C1 on) in the plain Rust closed loop:
 /// the input of the RcsController's reference experiment.
 fn rcs_measurements() -> Result<TimeSeries> {
-    let run = rcs::run(&rcs::Scenario::b6_2(), &identifier()?)?;
+    let run = closed_loop::run(&closed_loop::LoopScenario::b6_2(), &identifier()?)?;
     let mut series = TimeSeries::new(
         ["time", "psi", "r", "delta", "psi_d"]
             .map(String::from)

@@ -12,24 +12,20 @@ pub enum RcsError {
     /// The ANFIS does not have the identifier's structure (4 inputs).
     #[error("the ANFIS is not a 4-input steering-gear identifier: {0}")]
     Identifier(String),
-    /// A ship (the reference ship, or the real one of a closed-loop run) could not be built.
+    /// The reference ship could not be built.
     #[error("hull: {0}")]
     Hull(#[source] ParameterError),
-    /// The steering gear of a closed-loop run could not be built.
-    #[error("steering gear: {0}")]
-    Gear(#[from] steering_gear::ParamError),
 }
 
 impl RcsError {
-    /// Name of the offending field (`"fis"` for [`RcsError::Identifier`], `"hull"` and
-    /// `"steering_gear"` for errors of those models).
+    /// Name of the offending field (`"fis"` for [`RcsError::Identifier`], `"hull"` for the
+    /// reference ship).
     #[must_use]
     pub fn parameter(&self) -> &'static str {
         match self {
             Self::Parameter(error) => error.parameter(),
             Self::Identifier(_) => "fis",
             Self::Hull(_) => "hull",
-            Self::Gear(_) => "steering_gear",
         }
     }
 }

@@ -12,16 +12,17 @@
 //! * [`controller`]: everything as one sampled controller, [`RcsController`], with the two
 //!   residual schemes ([`ResidualScheme::ReferenceModel`], Fig. 10, default;
 //!   [`ResidualScheme::NoriegaWang`], Fig. 9).
-//! * [`closed_loop`]: the real steering gear and Mariner around the controller, the paper's
-//!   runs as presets ([`Scenario::a1_1`], [`Scenario::b6_1`], [`Scenario::b6_2`],
-//!   [`Scenario::b6_3`]) and the performance [`Metrics`].
+//!
+//! The closed loop around the controller (the real steering gear and Mariner, the paper's runs
+//! as presets and the performance metrics, with the results of the paper's runs) is the
+//! `closed-loop` crate: this one knows no steering gear, only the reference ship of its lower
+//! loop.
 //!
 //! # Units
 //!
 //! [`RcsController`] speaks SI (rad, rad/s) because the FMU exposes SI. Inside, and in the
 //! parameter structs, angles are in degrees: the identifier was trained in degrees and the fuzzy
-//! sets are designed in degrees. The closed-loop samples and metrics are in degrees and seconds
-//! for reporting. Positive rudder gives a positive yaw rate (Mariner convention).
+//! sets are designed in degrees. Positive rudder gives a positive yaw rate (Mariner convention).
 //!
 //! # Design choices (beyond the paper)
 //!
@@ -38,50 +39,14 @@
 //! * **Noriega-Wang feed:** the identifier gets the autopilot command `u` before `c` is added,
 //!   so that the model answers "what would a healthy gear do with this command" independently of
 //!   the compensation ([`ResidualScheme::NoriegaWang`]).
-//!
-//! # Results with the defaults (`cargo run -p rcs --example paper_runs`)
-//!
-//! 300 s, Ts = 0.1 s, 30 deg course change at t = 0; B6: K1 and K2 down 70 % at 20 s and 80 s.
-//! Oscillation measure: total variation of the gear command over the run.
-//!
-//! | run  | overshoot | t90    | steady error | heading IAE | command TV | reversals | max \|c\| |
-//! |------|-----------|--------|--------------|-------------|------------|-----------|-----------|
-//! | A1-1 | 0.37 deg  | 62.8 s | 0.066 deg    | 1168 deg s  | 78 deg     | 19        | 0         |
-//! | B6-1 | 8.89 deg  | 62.5 s | 9.67 deg     | 2303 deg s  | 411 deg    | 8         | 0         |
-//! | B6-2 | 1.48 deg  | 62.5 s | 0.065 deg    | 1183 deg s  | 143 deg    | 32        | 7.7 deg   |
-//! | B6-3 | 1.56 deg  | 62.5 s | 0.059 deg    | 1171 deg s  | 139 deg    | 20        | 5.8 deg   |
-//!
-//! Without compensation the autopilot, tuned for the healthy gear, falls into a wide limit
-//! cycle once both gains are down (the rate-limited gear, 1.2 deg/s telemotor and 1.5 deg/s
-//! rudder, cannot follow its command); both compensators prevent it and bring the heading back
-//! to the healthy run's. The overshoot of about 1.5 deg that remains comes from the K1 fault
-//! during the counter-rudder manoeuvre: no command can make the telemotor faster than
-//! `f1 K1`. With the Noriega-Wang residual the compensators do not prevent the limit cycle
-//! (they try to make the rate-limited gear as fast as the healthy one, which it cannot be);
-//! they do make a gear with a weak rudder loop (K2) follow the healthy model for small
-//! commands (see the tests).
-//!
-//! ```no_run
-//! use rcs::{Scenario, run};
-//!
-//! let text = std::fs::read_to_string("identification/steering_gear_anfis.json")?;
-//! let fis = anfis::Anfis::from_json(&text)?;
-//! for scenario in Scenario::paper_runs() {
-//!     let result = run(&scenario, &fis)?;
-//!     println!("{}: {:?}", scenario.name, result.metrics);
-//! }
-//! # Ok::<(), Box<dyn std::error::Error>>(())
-//! ```
 
 pub mod autopilot;
-pub mod closed_loop;
 pub mod compensator;
 pub mod controller;
 mod error;
 pub mod identifier;
 
 pub use autopilot::{AutopilotParams, ControlSurface, FuzzyAutopilot, control_surface, wrap_deg};
-pub use closed_loop::{Compensation, LoopSample, MetricOptions, Metrics, RunResult, Scenario, run};
 pub use compensator::{Compensator, CompensatorKind, CompensatorParams, CompensatorSample};
 pub use controller::{
     IDENTIFIER_SAMPLE_TIME, RcsConfig, RcsController, RcsInputs, RcsOutputs, ResidualScheme,

@@ -1,94 +1,10 @@
-//! Serde snapshots of a running controller, and typed errors for bad parameters.
+//! Typed errors for bad parameters, and snapshots with a broken identifier (the snapshot of a
+//! controller running in the closed loop is tested in the closed-loop crate).
 
 mod common;
 
 use anfis::{Anfis, TrainingData};
-use mariner::{DEFAULT_INTEGRATOR_STEP, HullParams, InitialConditions, Mariner, RudderMode};
-use rcs::{
-    AutopilotParams, CompensatorParams, ParameterError, RcsConfig, RcsController, RcsError,
-    RcsInputs, ResidualScheme, Scenario,
-};
-use steering_gear::{SteeringGear, SteeringGearParams};
-
-/// Drives the real gear and ship with `controller` for `samples` samples; returns the inputs
-/// the controller saw, so that a copy can be fed the same ones.
-struct Plant {
-    gear: SteeringGear,
-    ship: Mariner,
-}
-
-impl Plant {
-    fn new() -> Self {
-        Self {
-            gear: SteeringGear::new(
-                SteeringGearParams::default(),
-                rcs::closed_loop::B6_FAULTS,
-                0.0,
-                0.0,
-                0.0,
-            )
-            .unwrap(),
-            ship: Mariner::new(
-                HullParams::default(),
-                RudderMode::Direct,
-                InitialConditions::default(),
-                DEFAULT_INTEGRATOR_STEP,
-                0.0,
-            )
-            .unwrap(),
-        }
-    }
-
-    fn inputs(&self) -> RcsInputs {
-        RcsInputs {
-            psi: self.ship.heading(),
-            r: self.ship.yaw_rate(),
-            delta_measured: self.gear.rudder_angle(),
-            psi_d: 30.0_f64.to_radians(),
-        }
-    }
-
-    fn step(&mut self, command: f64, ts: f64) {
-        let rudder = self.gear.rudder_angle();
-        self.gear.step(command, ts);
-        self.ship.step(rudder, ts);
-    }
-}
-
-#[test]
-fn a_mid_run_snapshot_continues_bit_identically() {
-    for scheme in [ResidualScheme::ReferenceModel, ResidualScheme::NoriegaWang] {
-        let mut config = RcsConfig {
-            scheme,
-            ..RcsConfig::default()
-        };
-        config.compensator.on = true;
-        let ts = config.ts;
-        let mut controller = RcsController::new(config, common::identifier()).unwrap();
-        let mut plant = Plant::new();
-        // Past both fault instants, in the middle of the compensated transient.
-        for _ in 0..900 {
-            let out = controller.sample(plant.inputs());
-            plant.step(out.delta_c, ts);
-        }
-        let json = serde_json::to_string(&controller).unwrap();
-        let mut restored: RcsController = serde_json::from_str(&json).unwrap();
-        assert_eq!(restored, controller);
-        let mut cloned = controller.clone();
-        for _ in 0..1500 {
-            let inputs = plant.inputs();
-            let out = controller.sample(inputs);
-            let out_restored = restored.sample(inputs);
-            let out_cloned = cloned.sample(inputs);
-            // Bitwise, not approximately.
-            assert_eq!(out.delta_c.to_bits(), out_restored.delta_c.to_bits());
-            assert_eq!(out, out_restored);
-            assert_eq!(out, out_cloned);
-            plant.step(out.delta_c, ts);
-        }
-        assert_eq!(restored, controller);
-    }
-}
+use rcs::{AutopilotParams, CompensatorParams, ParameterError, RcsConfig, RcsController, RcsError};
 
 #[test]
 fn a_snapshot_with_a_broken_identifier_is_rejected() {
@@ -245,29 +161,4 @@ fn a_fis_that_is_not_the_identifier_is_refused() {
     let err = RcsController::new(RcsConfig::default(), two_inputs).unwrap_err();
     assert!(matches!(err, RcsError::Identifier(_)), "{err}");
     assert_eq!(err.parameter(), "fis");
-}
-
-#[test]
-fn bad_scenarios_are_typed_errors() {
-    let fis = common::identifier();
-    let scenario = Scenario {
-        duration_s: -1.0,
-        ..Scenario::a1_1()
-    };
-    let err = rcs::run(&scenario, &fis).unwrap_err();
-    assert_eq!(err.parameter(), "duration_s");
-
-    let scenario = Scenario {
-        plant_substeps: 0,
-        ..Scenario::a1_1()
-    };
-    assert_eq!(
-        rcs::run(&scenario, &fis).unwrap_err().parameter(),
-        "plant_substeps"
-    );
-
-    let mut scenario = Scenario::b6_1();
-    scenario.faults.f1 = -0.3;
-    let err = rcs::run(&scenario, &fis).unwrap_err();
-    assert!(matches!(err, RcsError::Gear(_)), "{err}");
 }

@@ -3,7 +3,6 @@
 #![allow(dead_code)] // each test binary uses a different subset
 
 use anfis::Anfis;
-use rcs::{RunResult, Scenario};
 
 /// The trained identifier of the healthy gear, as the identification step wrote it.
 pub fn identifier() -> Anfis {
@@ -13,9 +12,4 @@ pub fn identifier() -> Anfis {
     );
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
     Anfis::from_json(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
-}
-
-/// Runs a scenario with the shipped identifier.
-pub fn run(scenario: &Scenario) -> RunResult {
-    rcs::run(scenario, &identifier()).unwrap_or_else(|e| panic!("{}: {e}", scenario.name))
 }

@@ -2,12 +2,13 @@
 //! the compensator's anti-windup.
 //!
 //! Oscillation measure: the total variation of the gear command `delta_c` over the run
-//! ([`rcs::Metrics::command_total_variation_deg`]). The number of reversals is not used for
+//! ([`closed_loop::Metrics::command_total_variation_deg`]). The number of reversals is not used for
 //! it: the faulted loop swings slowly and widely, with fewer but far larger reversals.
 
 mod common;
 
-use rcs::{Compensation, CompensatorParams, Metrics, Scenario};
+use closed_loop::{Compensation, LoopScenario, Metrics};
+use rcs::CompensatorParams;
 use steering_gear::Faults;
 
 struct PaperRuns {
@@ -18,7 +19,7 @@ struct PaperRuns {
 }
 
 fn paper_runs() -> PaperRuns {
-    let [a1_1, b6_1, b6_2, b6_3] = Scenario::paper_runs().map(|s| {
+    let [a1_1, b6_1, b6_2, b6_3] = LoopScenario::paper_runs().map(|s| {
         let m = common::run(&s).metrics;
         eprintln!("{}: {m:?}", s.name);
         m
@@ -87,8 +88,8 @@ fn c1_reacts_more_strongly_to_the_fault_than_c2() {
 
 /// K1 down 70 % at 20 s: the telemotor then runs at 1.2 deg/s whatever the command, so the
 /// rudder cannot follow the model during the swing and the residual cannot vanish.
-fn k1_only(compensation: Compensation) -> Scenario {
-    Scenario {
+fn k1_only(compensation: Compensation) -> LoopScenario {
+    LoopScenario {
         name: "K1 -70 %".into(),
         faults: Faults {
             f1: 0.3,
@@ -96,7 +97,7 @@ fn k1_only(compensation: Compensation) -> Scenario {
             f2: 1.0,
             t2: 0.0,
         },
-        ..Scenario::a1_1()
+        ..LoopScenario::a1_1()
     }
     .with_compensation(compensation)
 }

@@ -1,17 +1,85 @@
-//! The closed loop in pure Rust: the real steering gear and the real Mariner around an
-//! [`RcsController`], with the paper's scenarios as presets and the performance metrics.
+//! The closed loop of Omerdic, Roberts and Vukic (IFAC 2002) in plain Rust: the real steering
+//! gear ([`steering_gear::SteeringGear`]) and the real Mariner ([`mariner::Mariner`]) around an
+//! [`RcsController`], the paper's runs as presets ([`LoopScenario::a1_1`],
+//! [`LoopScenario::b6_1`], [`LoopScenario::b6_2`], [`LoopScenario::b6_3`]) and the performance
+//! [`Metrics`]. The co-simulation master computes the same metrics from the FMUs' recorded
+//! outputs ([`Metrics::of`]).
+//!
+//! The closed-loop samples and metrics are in degrees and seconds, for reporting.
+//!
+//! # Results with the defaults (`cargo run -p closed-loop --example paper_runs`)
+//!
+//! 300 s, Ts = 0.1 s, 30 deg course change at t = 0; B6: K1 and K2 down 70 % at 20 s and 80 s.
+//! Oscillation measure: total variation of the gear command over the run.
+//!
+//! | run  | overshoot | t90    | steady error | heading IAE | command TV | reversals | max \|c\| |
+//! |------|-----------|--------|--------------|-------------|------------|-----------|-----------|
+//! | A1-1 | 0.37 deg  | 62.8 s | 0.066 deg    | 1168 deg s  | 78 deg     | 19        | 0         |
+//! | B6-1 | 8.89 deg  | 62.5 s | 9.67 deg     | 2303 deg s  | 411 deg    | 8         | 0         |
+//! | B6-2 | 1.48 deg  | 62.5 s | 0.065 deg    | 1183 deg s  | 143 deg    | 32        | 7.7 deg   |
+//! | B6-3 | 1.56 deg  | 62.5 s | 0.059 deg    | 1171 deg s  | 139 deg    | 20        | 5.8 deg   |
+//!
+//! Without compensation the autopilot, tuned for the healthy gear, falls into a wide limit
+//! cycle once both gains are down (the rate-limited gear, 1.2 deg/s telemotor and 1.5 deg/s
+//! rudder, cannot follow its command); both compensators prevent it and bring the heading back
+//! to the healthy run's. The overshoot of about 1.5 deg that remains comes from the K1 fault
+//! during the counter-rudder manoeuvre: no command can make the telemotor faster than
+//! `f1 K1`. With the Noriega-Wang residual the compensators do not prevent the limit cycle
+//! (they try to make the rate-limited gear as fast as the healthy one, which it cannot be);
+//! they do make a gear with a weak rudder loop (K2) follow the healthy model for small
+//! commands (see the tests).
+//!
+//! ```no_run
+//! use closed_loop::{LoopScenario, run};
+//!
+//! let text = std::fs::read_to_string("identification/steering_gear_anfis.json")?;
+//! let fis = anfis::Anfis::from_json(&text)?;
+//! for scenario in LoopScenario::paper_runs() {
+//!     let result = run(&scenario, &fis)?;
+//!     println!("{}: {:?}", scenario.name, result.metrics);
+//! }
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 use anfis::Anfis;
 use mariner::{DEFAULT_INTEGRATOR_STEP, HullParams, InitialConditions, Mariner, RudderMode};
+use model_params::{ParameterError, finite, positive};
+use rcs::{
+    CompensatorKind, RcsConfig, RcsController, RcsError, RcsInputs, ResidualScheme, wrap_deg,
+};
 use serde::{Deserialize, Serialize};
 use steering_gear::{Faults, SteeringGear, SteeringGearParams};
 
-use crate::autopilot::wrap_deg;
-use crate::compensator::CompensatorKind;
-use crate::controller::{RcsConfig, RcsController, RcsInputs, ResidualScheme};
-use model_params::{ParameterError, finite, positive};
+/// Why a closed-loop run could not start. Every variant names what it concerns.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ClosedLoopError {
+    /// A setting of the run itself (duration, plant sub-steps, metric options).
+    #[error(transparent)]
+    Parameter(#[from] ParameterError),
+    /// The controller's configuration or identifier.
+    #[error(transparent)]
+    Controller(#[from] RcsError),
+    /// The steering gear's parameters or faults.
+    #[error("steering gear: {0}")]
+    Gear(#[from] steering_gear::ParamError),
+    /// The ship could not be built.
+    #[error("hull: {0}")]
+    Hull(#[source] ParameterError),
+}
 
-use crate::error::RcsError;
+impl ClosedLoopError {
+    /// Name of the offending field (`"steering_gear"` and `"hull"` for errors of those models,
+    /// the controller's field name or `"fis"` for the controller's).
+    #[must_use]
+    pub fn parameter(&self) -> &'static str {
+        match self {
+            Self::Parameter(error) => error.parameter(),
+            Self::Controller(error) => error.parameter(),
+            Self::Gear(_) => "steering_gear",
+            Self::Hull(_) => "hull",
+        }
+    }
+}
 
 /// The paper's compensator switches (Fig. 11) as one choice.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -27,7 +95,7 @@ pub enum Compensation {
 /// A closed-loop run: a course change from a straight course at heading 0 (design speed,
 /// rudder amidships), the set point stepping to `course_change_deg` at `t = 0`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Scenario {
+pub struct LoopScenario {
     /// Name for reports, e.g. `"A1-1"`.
     pub name: String,
     /// Desired heading after the step, deg.
@@ -57,7 +125,7 @@ pub const B6_FAULTS: Faults = Faults {
     t2: 80.0,
 };
 
-impl Scenario {
+impl LoopScenario {
     /// A course change of `course_change_deg` with the default controller (compensator off,
     /// reference-model scheme), healthy gear, 300 s.
     #[must_use]
@@ -145,7 +213,7 @@ impl Scenario {
     ///
     /// # Errors
     /// The first offending field.
-    pub fn validate(&self) -> Result<(), RcsError> {
+    pub fn validate(&self) -> Result<(), ClosedLoopError> {
         finite("course_change_deg", self.course_change_deg)?;
         positive("duration_s", self.duration_s)?;
         if self.plant_substeps == 0 {
@@ -157,7 +225,8 @@ impl Scenario {
             .into());
         }
         self.metrics.validate()?;
-        self.config.validate()
+        self.config.validate()?;
+        Ok(())
     }
 }
 
@@ -192,7 +261,7 @@ pub struct LoopSample {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunResult {
     /// The scenario that was run.
-    pub scenario: Scenario,
+    pub scenario: LoopScenario,
     /// One entry per controller sample, from `t = 0` to the last sample before `duration`.
     pub samples: Vec<LoopSample>,
     /// Metrics of the run.
@@ -207,7 +276,7 @@ pub struct RunResult {
 /// # Errors
 /// Invalid scenario, controller configuration, gear parameters or faults, or a FIS without the
 /// identifier's structure.
-pub fn run(scenario: &Scenario, fis: &Anfis) -> Result<RunResult, RcsError> {
+pub fn run(scenario: &LoopScenario, fis: &Anfis) -> Result<RunResult, ClosedLoopError> {
     scenario.validate()?;
     let ts = scenario.config.ts;
     let mut controller = RcsController::new(scenario.config, fis.clone())?;
@@ -219,7 +288,7 @@ pub fn run(scenario: &Scenario, fis: &Anfis) -> Result<RunResult, RcsError> {
         DEFAULT_INTEGRATOR_STEP,
         0.0,
     )
-    .map_err(RcsError::Hull)?;
+    .map_err(ClosedLoopError::Hull)?;
     let psi_d = scenario.course_change_deg.to_radians();
     let n_samples = (scenario.duration_s / ts - 1e-9).ceil() as usize;
     let substeps = scenario.plant_substeps;
@@ -286,7 +355,7 @@ impl MetricOptions {
     ///
     /// # Errors
     /// The first offending field.
-    pub fn validate(&self) -> Result<(), RcsError> {
+    pub fn validate(&self) -> Result<(), ParameterError> {
         positive("steady_window_s", self.steady_window_s)?;
         positive("reversal_threshold_deg", self.reversal_threshold_deg)?;
         Ok(())

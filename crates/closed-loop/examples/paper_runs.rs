@@ -2,12 +2,13 @@
 //! Noriega-Wang residual and B6-2 with the paper's C1 without anti-windup) and prints their
 //! metrics.
 //!
-//! `cargo run -p rcs --example paper_runs [csv-dir]`: with a directory, each run's samples are
+//! `cargo run -p closed-loop --example paper_runs [csv-dir]`: with a directory, each run's samples are
 //! written there as `<name>.csv` (degrees, seconds).
 
 use std::io::Write;
 
-use rcs::{CompensatorParams, ResidualScheme, Scenario, run};
+use closed_loop::{LoopScenario, run};
+use rcs::{CompensatorParams, ResidualScheme};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = concat!(
@@ -17,14 +18,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let fis = anfis::Anfis::from_json(&std::fs::read_to_string(path)?)?;
     let csv_dir = std::env::args().nth(1);
 
-    let mut scenarios = Scenario::paper_runs().to_vec();
-    for base in [Scenario::b6_2(), Scenario::b6_3()] {
-        scenarios.push(Scenario {
+    let mut scenarios = LoopScenario::paper_runs().to_vec();
+    for base in [LoopScenario::b6_2(), LoopScenario::b6_3()] {
+        scenarios.push(LoopScenario {
             name: format!("{} NW", base.name),
             ..base.with_scheme(ResidualScheme::NoriegaWang)
         });
     }
-    let mut pure = Scenario::b6_2();
+    let mut pure = LoopScenario::b6_2();
     pure.name = "B6-2 paper law".into();
     pure.config.compensator = CompensatorParams {
         bound_deg: 1000.0,

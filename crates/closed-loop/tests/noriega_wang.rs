@@ -2,14 +2,15 @@
 
 mod common;
 
+use closed_loop::{Compensation, LoopSample, LoopScenario};
 use rcs::{
-    ActuatorModel, Compensation, Compensator, CompensatorKind, CompensatorParams,
-    CompensatorSample, ResidualScheme, Scenario,
+    ActuatorModel, Compensator, CompensatorKind, CompensatorParams, CompensatorSample,
+    ResidualScheme,
 };
 use steering_gear::{Faults, SteeringGear, SteeringGearParams};
 
 /// Root mean square of `c` after the second fault (t >= 80 s), deg.
-fn rms_c_after_faults(samples: &[rcs::LoopSample]) -> f64 {
+fn rms_c_after_faults(samples: &[LoopSample]) -> f64 {
     let tail: Vec<f64> = samples
         .iter()
         .filter(|s| s.t >= 80.0)
@@ -25,7 +26,7 @@ fn the_closed_loop_runs_and_the_compensation_stays_bounded() {
     // and c keeps a few degrees from it for a while (the gear-lag freeze stops c from chasing
     // a rudder that is already ahead of its command; the leak removes it).
     let healthy = common::run(
-        &Scenario::a1_1()
+        &LoopScenario::a1_1()
             .with_compensation(Compensation::C1)
             .with_scheme(ResidualScheme::NoriegaWang),
     );
@@ -36,7 +37,7 @@ fn the_closed_loop_runs_and_the_compensation_stays_bounded() {
     let healthy_activity = rms_c_after_faults(&healthy.samples);
 
     for compensation in [Compensation::C1, Compensation::C2] {
-        let scenario = Scenario::b6_1()
+        let scenario = LoopScenario::b6_1()
             .with_compensation(compensation)
             .with_scheme(ResidualScheme::NoriegaWang);
         let bound = scenario.config.compensator.bound_deg;
