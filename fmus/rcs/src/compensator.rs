@@ -335,6 +335,111 @@ mod tests {
         assert!((c + 0.1).abs() < 1e-15, "{c}");
     }
 
+    /// C1 with `k1 = 1`, so that an increment is exactly `-d`.
+    fn unit_c1() -> CompensatorParams {
+        CompensatorParams {
+            gain_c1: 1.0,
+            bound_deg: 100.0,
+            ..on(CompensatorKind::C1)
+        }
+    }
+
+    #[test]
+    fn hard_over_freeze_judges_the_compensated_command() {
+        // c = 5 already, u = 30: the command u + c = 35 is at hard over (u - c = 25 is not).
+        let params = unit_c1();
+        let standing = || {
+            let mut comp = Compensator::new();
+            assert_eq!(comp.update(&params, sample(-5.0, 0.0), 0.1, 35.0), 5.0);
+            comp
+        };
+        // Raising it further is frozen...
+        assert_eq!(
+            standing().update(&params, sample(-0.5, 30.0), 0.1, 35.0),
+            5.0
+        );
+        // ...lowering it is not.
+        assert_eq!(
+            standing().update(&params, sample(0.5, 30.0), 0.1, 35.0),
+            4.5
+        );
+        // u beyond hard over and c against it: u + c = 37 is saturated, and an increment that
+        // brings it back toward the limit passes.
+        let mut comp = Compensator::new();
+        assert_eq!(comp.update(&params, sample(3.0, 0.0), 0.1, 35.0), -3.0);
+        assert_eq!(comp.update(&params, sample(0.5, 40.0), 0.1, 35.0), -3.5);
+        assert_eq!(comp.update(&params, sample(-0.5, 40.0), 0.1, 35.0), -3.5);
+    }
+
+    #[test]
+    fn an_increment_to_the_opposite_hard_over_is_not_beyond_it() {
+        // From +35 to exactly -35 does not push the command further beyond hard over.
+        let mut comp = Compensator::new();
+        assert_eq!(
+            comp.update(&unit_c1(), sample(70.0, 35.0), 0.1, 35.0),
+            -70.0
+        );
+    }
+
+    #[test]
+    fn a_gear_lag_of_exactly_the_limit_does_not_freeze() {
+        let params = CompensatorParams {
+            gear_lag_limit_deg: Some(2.0),
+            ..unit_c1()
+        };
+        let lag = |gear_lag_deg| CompensatorSample {
+            residual_deg: -0.5,
+            autopilot_command_deg: 0.0,
+            gear_lag_deg,
+        };
+        assert_eq!(Compensator::new().update(&params, lag(2.0), 0.1, 35.0), 0.5);
+        assert_eq!(Compensator::new().update(&params, lag(2.5), 0.1, 35.0), 0.0);
+        // An infinite lag (a broken rudder signal) is beyond any limit.
+        let infinite = lag(f64::INFINITY);
+        assert_eq!(Compensator::new().update(&params, infinite, 0.1, 35.0), 0.0);
+        let widening_down = CompensatorSample {
+            residual_deg: 0.5,
+            ..lag(f64::NEG_INFINITY)
+        };
+        assert_eq!(
+            Compensator::new().update(&params, widening_down, 0.1, 35.0),
+            0.0
+        );
+    }
+
+    #[test]
+    fn reset_forgets_c_and_the_previous_residual() {
+        let params = on(CompensatorKind::C2);
+        let mut comp = Compensator::new();
+        comp.update(&params, sample(1.0, 0.0), 0.1, 35.0);
+        comp.update(&params, sample(2.0, 0.0), 0.1, 35.0);
+        assert_eq!(comp.c_deg(), -params.gain_c2);
+        comp.reset();
+        assert_eq!(comp, Compensator::new());
+        // No d(t-1) after a reset: the first residual is no jump.
+        assert_eq!(comp.update(&params, sample(4.0, 0.0), 0.1, 35.0), 0.0);
+    }
+
+    #[test]
+    fn c2_asks_nothing_of_a_zero_residual() {
+        // sgn(0) = 0: a residual that falls to zero (of either sign) moves nothing, however
+        // large the change; one just beside zero moves by the full k2 change^2.
+        let params = on(CompensatorKind::C2);
+        for zero in [0.0, -0.0] {
+            let mut comp = Compensator::new();
+            comp.update(&params, sample(1.0, 0.0), 0.1, 35.0);
+            assert_eq!(comp.update(&params, sample(zero, 0.0), 0.1, 35.0), 0.0);
+        }
+        let mut comp = Compensator::new();
+        comp.update(&params, sample(1.0, 0.0), 0.1, 35.0);
+        // The change, -1 - MIN_POSITIVE, rounds to -1.
+        let just_below_zero = sample(-f64::MIN_POSITIVE, 0.0);
+        assert_eq!(
+            comp.update(&params, just_below_zero, 0.1, 35.0),
+            params.gain_c2
+        );
+    }
+
     #[test]
     fn validation_names_the_field() {
         let bad = CompensatorParams {
