@@ -90,6 +90,7 @@ fn bad_scenarios_are_typed_errors() {
     };
     let err = closed_loop::run(&scenario, &fis).unwrap_err();
     assert_eq!(err.parameter(), "duration_s");
+    assert_eq!(err.to_string(), "`duration_s` must be > 0, got -1");
 
     let scenario = LoopScenario {
         plant_substeps: 0,
@@ -104,4 +105,17 @@ fn bad_scenarios_are_typed_errors() {
     scenario.faults.f1 = -0.3;
     let err = closed_loop::run(&scenario, &fis).unwrap_err();
     assert!(matches!(err, ClosedLoopError::Gear(_)), "{err}");
+    assert_eq!(err.parameter(), "steering_gear");
+    assert_eq!(
+        err.to_string(),
+        "steering gear: `f1` must be >= 0, got -0.3"
+    );
+
+    // The controller's own errors keep its field names.
+    let mut scenario = LoopScenario::b6_3();
+    scenario.config.compensator.gain_c2 = f64::NAN;
+    let err = closed_loop::run(&scenario, &fis).unwrap_err();
+    assert!(matches!(err, ClosedLoopError::Controller(_)), "{err}");
+    assert_eq!(err.parameter(), "gain_c2");
+    assert_eq!(err.to_string(), "`gain_c2` must be finite, got NaN");
 }
