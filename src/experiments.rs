@@ -3,10 +3,10 @@
 //! paper's figures as PNG and SVG, the metrics, and an HTML report of all runs.
 
 use crate::plot::{self, Panel, Series};
+use closed_loop::{LoopSample, MetricOptions, Metrics};
 use cosim::Simulation;
 use cosim::execution::{Algorithm, ExecutionError};
 use cosim::timeseries::{ResultsError, TimeSeries};
-use rcs::{LoopSample, MetricOptions, Metrics};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -96,7 +96,7 @@ pub fn run_system(
     Ok((run.recording, run.failure))
 }
 
-/// The closed-loop metrics of a recorded run (the definitions of [`rcs::Metrics`]).
+/// The closed-loop metrics of a recorded run (the definitions of [`closed_loop::Metrics`]).
 pub fn metrics(series: &TimeSeries, course_change_deg: f64) -> Result<Metrics, ResultsError> {
     let column = |name: &str| series.require(name, "the results");
     let deg =

@@ -37,9 +37,9 @@ mod run;
 pub use output::{draw_heat_map, heat_map_values, write_csv};
 pub use run::{Row, RunError, run};
 
+use closed_loop::Metrics;
 use cosim::execution::{Algorithm, ExecutionError};
 use cosim::slave::Value;
-use rcs::Metrics;
 use std::path::{Path, PathBuf};
 
 /// Why a sweep could not be read or run.

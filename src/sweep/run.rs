@@ -2,10 +2,10 @@
 
 use super::{Sweep, SweepError};
 use crate::experiments::CLOSED_LOOP_VARIABLES;
+use closed_loop::{LoopSample, MetricOptions, Metrics};
 use cosim::Simulation;
 use cosim::execution::{self, Binding, Execution, ExecutionError, Probe, ProbeReader};
 use cosim::slave::Value;
-use rcs::{LoopSample, MetricOptions, Metrics};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
