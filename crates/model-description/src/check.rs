@@ -11,16 +11,34 @@
 //! [`codegen`](crate::codegen) enforces.
 
 use crate::{
-    BaseType, Causality, Initial, ModelDescription, ScalarVariable, ValueKind, Variability,
-    VariableValue,
+    BaseType, Causality, EnumerationType, Initial, IntegerAttributes, ModelDescription,
+    RealAttributes, ScalarVariable, ValueKind, Variability, VariableValue,
 };
 use std::collections::{BTreeSet, HashMap, HashSet};
+use std::fmt::Display;
 
 /// Every problem found, one sentence each; empty when the description is sound.
+///
+/// The families of checks run in a fixed order (the description as a whole, the declared
+/// types, each variable in the order of ModelVariables, the ModelStructure), so the list is
+/// the same on every run and reads from the top of the file to its end.
 pub fn problems(description: &ModelDescription) -> Vec<String> {
     let mut problems = Vec::new();
-    let variables = &description.model_variables.variables;
+    check_interface(description, &mut problems);
+    let types = declared_types(description, &mut problems);
+    check_variables(description, &types, &mut problems);
+    check_outputs(description, &mut problems);
+    check_initial_unknowns(description, &mut problems);
+    check_unknown_indices(description, &mut problems);
+    problems
+}
 
+/// The base type of every `<SimpleType>` by name (`None`: it has no type element).
+type DeclaredTypes<'a> = HashMap<&'a str, Option<BaseType>>;
+
+/// The FMU kind the export layer implements (co-simulation only) and a GUID to check
+/// instantiation against.
+fn check_interface(description: &ModelDescription, problems: &mut Vec<String>) {
     match &description.co_simulation {
         None => problems.push("no <CoSimulation> element".to_string()),
         Some(cs) if cs.model_identifier.is_empty() => {
@@ -35,16 +53,15 @@ pub fn problems(description: &ModelDescription) -> Vec<String> {
     if description.guid.trim().is_empty() {
         problems.push("empty guid".to_string());
     }
+}
 
-    let mut names = HashSet::new();
-    let mut references: HashMap<(ValueKind, u32), &ScalarVariable> = HashMap::new();
-    let units: HashSet<&str> = description
-        .unit_definitions
-        .units
-        .iter()
-        .map(|u| u.name.as_str())
-        .collect();
-    let mut types: HashMap<&str, Option<BaseType>> = HashMap::new();
+/// The `<SimpleType>`s: each declared once with a type element, enumerations with distinct
+/// items. Returns their base types for the variables' `declaredType` check.
+fn declared_types<'a>(
+    description: &'a ModelDescription,
+    problems: &mut Vec<String>,
+) -> DeclaredTypes<'a> {
+    let mut types = DeclaredTypes::new();
     for simple in &description.type_definitions.simple_types {
         let name = simple.name.as_str();
         if types.insert(name, simple.base_type()).is_some() {
@@ -54,180 +71,298 @@ pub fn problems(description: &ModelDescription) -> Vec<String> {
             problems.push(format!("type \"{name}\" has no type element"));
         }
         if let Some(enumeration) = &simple.enumeration {
-            if enumeration.items.is_empty() {
-                problems.push(format!("enumeration type \"{name}\" has no items"));
-            }
-            let mut item_names = HashSet::new();
-            let mut item_values = HashSet::new();
-            for item in &enumeration.items {
-                if !item_names.insert(item.name.as_str()) {
-                    problems.push(format!(
-                        "enumeration type \"{name}\": item name \"{}\" is declared twice",
-                        item.name
-                    ));
-                }
-                if !item_values.insert(item.value) {
-                    problems.push(format!(
-                        "enumeration type \"{name}\": item value {} is declared twice",
-                        item.value
-                    ));
-                }
-            }
+            check_enumeration_items(name, enumeration, problems);
         }
     }
+    types
+}
 
-    for variable in variables {
-        let name = variable.name.as_str();
-        if !names.insert(name) {
-            problems.push(format!("variable name \"{name}\" is declared twice"));
-        }
-        if name == "time" {
-            problems.push("a variable named \"time\" confuses FMIL-based tools".to_string());
-        }
-        let key = (variable.kind(), variable.value_reference);
-        if let Some(first) = references.get(&key) {
-            // An alias: one value, so two start values must agree.
-            if let (Some(a), Some(b)) = (start_text(first), start_text(variable)) {
-                if a != b {
-                    problems.push(format!(
-                        "aliases \"{}\" and \"{name}\" ({} value reference {}) have different start values {a} and {b}",
-                        first.name, key.0, key.1
-                    ));
-                }
-            }
-        } else {
-            references.insert(key, variable);
-        }
-        if let Some(declared) = variable.declared_type() {
-            match types.get(declared) {
-                None => problems.push(format!(
-                    "\"{name}\": declaredType \"{declared}\" is not defined"
-                )),
-                Some(Some(base)) if *base != variable.base_type() => problems.push(format!(
-                    "\"{name}\": declaredType \"{declared}\" is a {base} type, the variable is {}",
-                    variable.base_type()
-                )),
-                Some(_) => {}
-            }
-        }
-        if variable.causality == Causality::Input && variable.initial.is_some() {
+/// An enumeration type needs items, and an item's name and value each identify it.
+fn check_enumeration_items(name: &str, enumeration: &EnumerationType, problems: &mut Vec<String>) {
+    if enumeration.items.is_empty() {
+        problems.push(format!("enumeration type \"{name}\" has no items"));
+    }
+    let mut item_names = HashSet::new();
+    let mut item_values = HashSet::new();
+    for item in &enumeration.items {
+        if !item_names.insert(item.name.as_str()) {
             problems.push(format!(
-                "input \"{name}\" has an initial attribute, which FMI 2.0 forbids for inputs"
+                "enumeration type \"{name}\": item name \"{}\" is declared twice",
+                item.name
             ));
         }
-        let start_present = match &variable.value {
-            VariableValue::Real(r) => r.start.is_some(),
-            VariableValue::Integer(i) => i.start.is_some(),
-            VariableValue::Boolean(b) => b.start.is_some(),
-            VariableValue::String(s) => s.start.is_some(),
-        };
-        let start_required = matches!(variable.causality, Causality::Parameter | Causality::Input)
-            || variable.variability == Variability::Constant
-            || matches!(variable.initial, Some(Initial::Exact | Initial::Approx));
-        if start_required && !start_present {
-            problems.push(format!("\"{name}\" needs a start value"));
-        }
-        if variable.initial == Some(Initial::Calculated) && start_present {
+        if !item_values.insert(item.value) {
             problems.push(format!(
-                "\"{name}\" has initial=\"calculated\" and must not have a start value"
+                "enumeration type \"{name}\": item value {} is declared twice",
+                item.value
             ));
         }
-        if variable.causality == Causality::Parameter
-            && !matches!(
-                variable.variability,
-                Variability::Fixed | Variability::Tunable
-            )
-        {
-            problems.push(format!("parameter \"{name}\" must be fixed or tunable"));
-        }
+    }
+}
+
+/// Every variable in the order of ModelVariables, all checks of one variable before the next
+/// variable's.
+fn check_variables(
+    description: &ModelDescription,
+    types: &DeclaredTypes<'_>,
+    problems: &mut Vec<String>,
+) {
+    let mut names = HashSet::new();
+    // The first variable of each value reference, which later aliases are compared with.
+    let mut references: HashMap<(ValueKind, u32), &ScalarVariable> = HashMap::new();
+    let units: HashSet<&str> = description
+        .unit_definitions
+        .units
+        .iter()
+        .map(|u| u.name.as_str())
+        .collect();
+    for variable in &description.model_variables.variables {
+        check_name(variable, &mut names, problems);
+        check_alias(variable, &mut references, problems);
+        check_declared_type(variable, types, problems);
+        check_attribute_combination(variable, problems);
         match &variable.value {
             VariableValue::Real(real) => {
-                for (what, value) in [("start", real.start), ("min", real.min), ("max", real.max)] {
-                    if value.is_some_and(|v| !v.is_finite()) {
-                        problems.push(format!("\"{name}\": {what} is not finite"));
-                    }
-                }
-                if let (Some(start), Some(min)) = (real.start, real.min) {
-                    if start < min {
-                        problems.push(format!("\"{name}\": start {start} is below min {min}"));
-                    }
-                }
-                if let (Some(start), Some(max)) = (real.start, real.max) {
-                    if start > max {
-                        problems.push(format!("\"{name}\": start {start} is above max {max}"));
-                    }
-                }
-                if let Some(unit) = &real.unit {
-                    if !units.contains(unit.as_str()) {
-                        problems.push(format!("\"{name}\": unit \"{unit}\" is not defined"));
-                    }
-                }
-                if let Some(index) = real.derivative {
-                    let state = usize::try_from(index)
-                        .ok()
-                        .and_then(|i| i.checked_sub(1))
-                        .and_then(|i| variables.get(i));
-                    if state.is_none_or(|s| s.kind() != ValueKind::Real) {
-                        problems.push(format!(
-                            "\"{name}\": derivative {index} is not the index of a Real variable"
-                        ));
-                    }
-                }
-                if let (Some(unit), Some(display)) = (
-                    variable.unit(description),
-                    variable.display_unit(description),
-                ) {
-                    let known = description
-                        .unit_definitions
-                        .units
-                        .iter()
-                        .find(|u| u.name == unit)
-                        .is_some_and(|u| u.display_units.iter().any(|d| d.name == display));
-                    if !known {
-                        problems.push(format!(
-                            "\"{name}\": display unit \"{display}\" is not defined for unit \"{unit}\""
-                        ));
-                    }
-                }
+                check_real(description, variable, real, &units, problems);
             }
             VariableValue::Integer(integer) => {
-                if let (Some(start), Some(items)) =
-                    (integer.start, description.enumeration_items(variable))
-                {
-                    if !items.iter().any(|item| item.value == start) {
-                        problems.push(format!(
-                            "\"{name}\": start {start} is not the value of an item of \"{}\"",
-                            variable.declared_type().unwrap_or_default()
-                        ));
-                    }
-                }
-                if let (Some(min), Some(max)) = (integer.min, integer.max) {
-                    if min > max {
-                        problems.push(format!("\"{name}\": min {min} is above max {max}"));
-                    }
-                }
-                if let (Some(start), Some(min)) = (integer.start, integer.min) {
-                    if start < min {
-                        problems.push(format!("\"{name}\": start {start} is below min {min}"));
-                    }
-                }
-                if let (Some(start), Some(max)) = (integer.start, integer.max) {
-                    if start > max {
-                        problems.push(format!("\"{name}\": start {start} is above max {max}"));
-                    }
-                }
+                check_integer(description, variable, integer, problems);
             }
             VariableValue::Boolean(_) | VariableValue::String(_) => {}
         }
     }
+}
 
-    // ModelStructure: exactly the outputs, in order, once each; indices in range.
-    let output_indices: Vec<usize> = variables
+/// Names identify variables, and `time` is what FMIL-based tools call the independent
+/// variable.
+fn check_name<'a>(
+    variable: &'a ScalarVariable,
+    names: &mut HashSet<&'a str>,
+    problems: &mut Vec<String>,
+) {
+    let name = variable.name.as_str();
+    if !names.insert(name) {
+        problems.push(format!("variable name \"{name}\" is declared twice"));
+    }
+    if name == "time" {
+        problems.push("a variable named \"time\" confuses FMIL-based tools".to_string());
+    }
+}
+
+/// A variable that shares the kind and value reference of an earlier one is its alias.
+fn check_alias<'a>(
+    variable: &'a ScalarVariable,
+    references: &mut HashMap<(ValueKind, u32), &'a ScalarVariable>,
+    problems: &mut Vec<String>,
+) {
+    let name = variable.name.as_str();
+    let key = (variable.kind(), variable.value_reference);
+    if let Some(first) = references.get(&key) {
+        // An alias: one value, so two start values must agree.
+        if let (Some(a), Some(b)) = (start_text(first), start_text(variable)) {
+            if a != b {
+                problems.push(format!(
+                    "aliases \"{}\" and \"{name}\" ({} value reference {}) have different start values {a} and {b}",
+                    first.name, key.0, key.1
+                ));
+            }
+        }
+    } else {
+        references.insert(key, variable);
+    }
+}
+
+/// A `declaredType` names a declared `<SimpleType>` of the variable's own base type.
+fn check_declared_type(
+    variable: &ScalarVariable,
+    types: &DeclaredTypes<'_>,
+    problems: &mut Vec<String>,
+) {
+    let name = variable.name.as_str();
+    if let Some(declared) = variable.declared_type() {
+        match types.get(declared) {
+            None => problems.push(format!(
+                "\"{name}\": declaredType \"{declared}\" is not defined"
+            )),
+            Some(Some(base)) if *base != variable.base_type() => problems.push(format!(
+                "\"{name}\": declaredType \"{declared}\" is a {base} type, the variable is {}",
+                variable.base_type()
+            )),
+            Some(_) => {}
+        }
+    }
+}
+
+/// What FMI 2.0 allows or demands of a combination of causality, variability and initial,
+/// including whether a start value must or must not be given.
+fn check_attribute_combination(variable: &ScalarVariable, problems: &mut Vec<String>) {
+    let name = variable.name.as_str();
+    if variable.causality == Causality::Input && variable.initial.is_some() {
+        problems.push(format!(
+            "input \"{name}\" has an initial attribute, which FMI 2.0 forbids for inputs"
+        ));
+    }
+    let start_present = match &variable.value {
+        VariableValue::Real(r) => r.start.is_some(),
+        VariableValue::Integer(i) => i.start.is_some(),
+        VariableValue::Boolean(b) => b.start.is_some(),
+        VariableValue::String(s) => s.start.is_some(),
+    };
+    let start_required = matches!(variable.causality, Causality::Parameter | Causality::Input)
+        || variable.variability == Variability::Constant
+        || matches!(variable.initial, Some(Initial::Exact | Initial::Approx));
+    if start_required && !start_present {
+        problems.push(format!("\"{name}\" needs a start value"));
+    }
+    if variable.initial == Some(Initial::Calculated) && start_present {
+        problems.push(format!(
+            "\"{name}\" has initial=\"calculated\" and must not have a start value"
+        ));
+    }
+    if variable.causality == Causality::Parameter
+        && !matches!(
+            variable.variability,
+            Variability::Fixed | Variability::Tunable
+        )
+    {
+        problems.push(format!("parameter \"{name}\" must be fixed or tunable"));
+    }
+}
+
+/// A Real's start and limits, its unit and display unit, and the state it is the derivative
+/// of.
+fn check_real(
+    description: &ModelDescription,
+    variable: &ScalarVariable,
+    real: &RealAttributes,
+    units: &HashSet<&str>,
+    problems: &mut Vec<String>,
+) {
+    let name = variable.name.as_str();
+    for (what, value) in [("start", real.start), ("min", real.min), ("max", real.max)] {
+        if value.is_some_and(|v| !v.is_finite()) {
+            problems.push(format!("\"{name}\": {what} is not finite"));
+        }
+    }
+    check_start_within_limits(name, real.start, real.min, real.max, problems);
+    if let Some(unit) = &real.unit {
+        if !units.contains(unit.as_str()) {
+            problems.push(format!("\"{name}\": unit \"{unit}\" is not defined"));
+        }
+    }
+    if let Some(index) = real.derivative {
+        check_derivative_attribute(description, name, index, problems);
+    }
+    check_display_unit(description, variable, problems);
+}
+
+/// The `derivative` attribute is the 1-based index of the Real variable it is the derivative
+/// of.
+fn check_derivative_attribute(
+    description: &ModelDescription,
+    name: &str,
+    index: u32,
+    problems: &mut Vec<String>,
+) {
+    let state = usize::try_from(index)
+        .ok()
+        .and_then(|i| i.checked_sub(1))
+        .and_then(|i| description.model_variables.variables.get(i));
+    if state.is_none_or(|s| s.kind() != ValueKind::Real) {
+        problems.push(format!(
+            "\"{name}\": derivative {index} is not the index of a Real variable"
+        ));
+    }
+}
+
+/// A display unit (the variable's own or its declared type's) is one of its unit's.
+fn check_display_unit(
+    description: &ModelDescription,
+    variable: &ScalarVariable,
+    problems: &mut Vec<String>,
+) {
+    let name = variable.name.as_str();
+    if let (Some(unit), Some(display)) = (
+        variable.unit(description),
+        variable.display_unit(description),
+    ) {
+        let known = description
+            .unit_definitions
+            .units
+            .iter()
+            .find(|u| u.name == unit)
+            .is_some_and(|u| u.display_units.iter().any(|d| d.name == display));
+        if !known {
+            problems.push(format!(
+                "\"{name}\": display unit \"{display}\" is not defined for unit \"{unit}\""
+            ));
+        }
+    }
+}
+
+/// An Integer's (or Enumeration's) start names an item of its enumeration and lies within
+/// limits that are in order.
+fn check_integer(
+    description: &ModelDescription,
+    variable: &ScalarVariable,
+    integer: &IntegerAttributes,
+    problems: &mut Vec<String>,
+) {
+    let name = variable.name.as_str();
+    if let (Some(start), Some(items)) = (integer.start, description.enumeration_items(variable)) {
+        if !items.iter().any(|item| item.value == start) {
+            problems.push(format!(
+                "\"{name}\": start {start} is not the value of an item of \"{}\"",
+                variable.declared_type().unwrap_or_default()
+            ));
+        }
+    }
+    if let (Some(min), Some(max)) = (integer.min, integer.max) {
+        if min > max {
+            problems.push(format!("\"{name}\": min {min} is above max {max}"));
+        }
+    }
+    check_start_within_limits(name, integer.start, integer.min, integer.max, problems);
+}
+
+/// `min <= start <= max` where both sides are given (Real and Integer alike).
+fn check_start_within_limits<T: PartialOrd + Display>(
+    name: &str,
+    start: Option<T>,
+    min: Option<T>,
+    max: Option<T>,
+    problems: &mut Vec<String>,
+) {
+    if let (Some(start), Some(min)) = (&start, min) {
+        if *start < min {
+            problems.push(format!("\"{name}\": start {start} is below min {min}"));
+        }
+    }
+    if let (Some(start), Some(max)) = (&start, max) {
+        if *start > max {
+            problems.push(format!("\"{name}\": start {start} is above max {max}"));
+        }
+    }
+}
+
+/// The 1-based indices of the variables that satisfy `keep`, in the order of ModelVariables.
+fn indices_where(
+    variables: &[ScalarVariable],
+    keep: impl Fn(&ScalarVariable) -> bool,
+) -> Vec<usize> {
+    variables
         .iter()
         .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Output)
+        .filter(|(_, v)| keep(v))
         .map(|(i, _)| i + 1)
-        .collect();
+        .collect()
+}
+
+/// ModelStructure/Outputs: exactly the outputs, in order, once each.
+fn check_outputs(description: &ModelDescription, problems: &mut Vec<String>) {
+    let output_indices = indices_where(&description.model_variables.variables, |v| {
+        v.causality == Causality::Output
+    });
     let listed: Vec<usize> = description
         .model_structure
         .outputs
@@ -240,24 +375,48 @@ pub fn problems(description: &ModelDescription) -> Vec<String> {
             "ModelStructure/Outputs lists indices {listed:?}, the outputs are at {output_indices:?}"
         ));
     }
-    // InitialUnknowns: the outputs and the states and derivatives (of ModelStructure/
-    // Derivatives) whose initial is approx or calculated, and the calculated parameters; in
-    // the order of ModelVariables.
-    let approx_or_calculated = |v: &ScalarVariable| {
-        matches!(
-            v.initial_or_default(),
-            Some(Initial::Approx | Initial::Calculated)
-        )
-    };
-    let mut expected_initial: BTreeSet<usize> = variables
+}
+
+/// Whether `initial` (as written or by default) leaves the start value to the FMU.
+fn approx_or_calculated(variable: &ScalarVariable) -> bool {
+    matches!(
+        variable.initial_or_default(),
+        Some(Initial::Approx | Initial::Calculated)
+    )
+}
+
+/// ModelStructure/InitialUnknowns: the outputs and the states and derivatives (of
+/// ModelStructure/Derivatives) whose initial is approx or calculated, and the calculated
+/// parameters; in the order of ModelVariables.
+fn check_initial_unknowns(description: &ModelDescription, problems: &mut Vec<String>) {
+    let expected_initial = expected_initial_unknowns(description, problems);
+    let listed_initial: Vec<usize> = description
+        .model_structure
+        .initial_unknowns
+        .unknowns
         .iter()
-        .enumerate()
-        .filter(|(_, v)| {
-            (v.causality == Causality::Output && approx_or_calculated(v))
-                || v.causality == Causality::CalculatedParameter
-        })
-        .map(|(i, _)| i + 1)
+        .map(|u| u.index)
         .collect();
+    if listed_initial != expected_initial {
+        problems.push(format!(
+            "ModelStructure/InitialUnknowns lists indices {listed_initial:?}, expected {expected_initial:?}"
+        ));
+    }
+}
+
+/// The indices InitialUnknowns must list, sorted. A ModelStructure/Derivatives entry whose
+/// variable has no `derivative` attribute is reported on the way and names no state.
+fn expected_initial_unknowns(
+    description: &ModelDescription,
+    problems: &mut Vec<String>,
+) -> Vec<usize> {
+    let variables = &description.model_variables.variables;
+    let mut expected_initial: BTreeSet<usize> = indices_where(variables, |v| {
+        (v.causality == Causality::Output && approx_or_calculated(v))
+            || v.causality == Causality::CalculatedParameter
+    })
+    .into_iter()
+    .collect();
     for unknown in &description.model_structure.derivatives.unknowns {
         let Some(derivative) = unknown.index.checked_sub(1).and_then(|i| variables.get(i)) else {
             continue;
@@ -284,19 +443,13 @@ pub fn problems(description: &ModelDescription) -> Vec<String> {
             expected_initial.insert(state_index);
         }
     }
-    let expected_initial: Vec<usize> = expected_initial.into_iter().collect();
-    let listed_initial: Vec<usize> = description
-        .model_structure
-        .initial_unknowns
-        .unknowns
-        .iter()
-        .map(|u| u.index)
-        .collect();
-    if listed_initial != expected_initial {
-        problems.push(format!(
-            "ModelStructure/InitialUnknowns lists indices {listed_initial:?}, expected {expected_initial:?}"
-        ));
-    }
+    expected_initial.into_iter().collect()
+}
+
+/// Every Unknown of the ModelStructure, and each of its dependencies, is the index of a
+/// variable.
+fn check_unknown_indices(description: &ModelDescription, problems: &mut Vec<String>) {
+    let variable_count = description.model_variables.variables.len();
     let structure = &description.model_structure;
     let all_unknowns = structure
         .outputs
@@ -305,7 +458,7 @@ pub fn problems(description: &ModelDescription) -> Vec<String> {
         .chain(&structure.derivatives.unknowns)
         .chain(&structure.initial_unknowns.unknowns);
     for unknown in all_unknowns {
-        if unknown.index == 0 || unknown.index > variables.len() {
+        if unknown.index == 0 || unknown.index > variable_count {
             problems.push(format!("Unknown {} is out of range", unknown.index));
         }
         if let Some(deps) = unknown.dependency_indices() {
@@ -313,7 +466,7 @@ pub fn problems(description: &ModelDescription) -> Vec<String> {
                 Err(message) => problems.push(format!("Unknown {}: {message}", unknown.index)),
                 Ok(deps) => {
                     for dep in deps {
-                        if dep == 0 || dep > variables.len() {
+                        if dep == 0 || dep > variable_count {
                             problems.push(format!(
                                 "Unknown {}: dependency {dep} is out of range",
                                 unknown.index
@@ -324,7 +477,6 @@ pub fn problems(description: &ModelDescription) -> Vec<String> {
             }
         }
     }
-    problems
 }
 
 /// The start value of a variable as text, to compare aliases.
