@@ -5,7 +5,7 @@
 //! table, and the FMU's binding code matches on the constants. Renaming or removing a variable
 //! in the XML therefore breaks the build of the binding instead of silently drifting.
 
-use crate::{BaseType, ModelDescription, ValueKind, VariableValue, check};
+use crate::{BaseType, ModelDescription, ScalarVariable, ValueKind, VariableValue, check};
 use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -81,9 +81,22 @@ pub fn unsupported(description: &ModelDescription) -> Vec<String> {
     reasons
 }
 
+/// Where the generated code finds this crate: through the export layer, which re-exports it.
+const MD: &str = "::fmi2_export::model_description";
+
 /// Generates the Rust source for `description`; `path` names it in errors.
 /// The paths in the output assume the FMU crate depends on `fmi2_export`.
 pub fn generate(description: &ModelDescription, path: &str) -> Result<String, CodegenError> {
+    refuse_unservable(description, path)?;
+    let mut out = String::new();
+    write_identity(&mut out, description, path);
+    write_value_references(&mut out, description, path)?;
+    write_model_info(&mut out, description);
+    Ok(out)
+}
+
+/// A description with problems, or with what the export layer cannot serve, generates nothing.
+fn refuse_unservable(description: &ModelDescription, path: &str) -> Result<(), CodegenError> {
     let problems = check::problems(description);
     if !problems.is_empty() {
         return Err(CodegenError::Problems {
@@ -98,9 +111,12 @@ pub fn generate(description: &ModelDescription, path: &str) -> Result<String, Co
             reasons,
         });
     }
+    Ok(())
+}
+
+/// The header and the `MODEL_IDENTIFIER` and `GUID` constants.
+fn write_identity(out: &mut String, description: &ModelDescription, path: &str) {
     let identifier = description.model_identifier().unwrap_or_default();
-    let md = "::fmi2_export::model_description";
-    let mut out = String::new();
     let _ = writeln!(
         out,
         "// Generated from {path} by the build script. Do not edit."
@@ -109,7 +125,15 @@ pub fn generate(description: &ModelDescription, path: &str) -> Result<String, Co
     let _ = writeln!(out, "pub const MODEL_IDENTIFIER: &str = {identifier:?};");
     let _ = writeln!(out, "/// The GUID that fmi2Instantiate must be given.");
     let _ = writeln!(out, "pub const GUID: &str = {:?};", description.guid);
+}
 
+/// The `vr` module, one constant per variable; two variables whose names map to the same
+/// constant are refused.
+fn write_value_references(
+    out: &mut String,
+    description: &ModelDescription,
+    path: &str,
+) -> Result<(), CodegenError> {
     let mut seen: HashMap<String, &str> = Default::default();
     let _ = writeln!(
         out,
@@ -139,7 +163,11 @@ pub fn generate(description: &ModelDescription, path: &str) -> Result<String, Co
         );
     }
     let _ = writeln!(out, "}}");
+    Ok(())
+}
 
+/// The `MODEL_INFO` table: the variables, the log categories and the index by reference.
+fn write_model_info(out: &mut String, description: &ModelDescription) {
     let mut variables: Vec<_> = description.model_variables.variables.iter().collect();
     // Sorted by (type, value reference) so the export layer can binary-search the table.
     variables.sort_by_key(|v| (v.kind(), v.value_reference));
@@ -151,58 +179,13 @@ pub fn generate(description: &ModelDescription, path: &str) -> Result<String, Co
     );
     let _ = writeln!(
         out,
-        "pub static MODEL_INFO: {md}::info::ModelInfo = {md}::info::ModelInfo {{"
+        "pub static MODEL_INFO: {MD}::info::ModelInfo = {MD}::info::ModelInfo {{"
     );
     let _ = writeln!(out, "    model_identifier: MODEL_IDENTIFIER,");
     let _ = writeln!(out, "    guid: GUID,");
     let _ = writeln!(out, "    variables: &[");
     for variable in &variables {
-        let (kind, start, min, max) = match &variable.value {
-            VariableValue::Real(r) => (
-                "Real",
-                r.start
-                    .map(|s| format!("{md}::info::StartValue::Real({s:?})")),
-                r.min,
-                r.max,
-            ),
-            VariableValue::Integer(i) => (
-                "Integer",
-                i.start
-                    .map(|s| format!("{md}::info::StartValue::Integer({s})")),
-                i.min.map(f64::from),
-                i.max.map(f64::from),
-            ),
-            VariableValue::Boolean(b) => (
-                "Boolean",
-                b.start
-                    .map(|s| format!("{md}::info::StartValue::Boolean({s})")),
-                None,
-                None,
-            ),
-            VariableValue::String(s) => (
-                "String",
-                s.start
-                    .as_ref()
-                    .map(|s| format!("{md}::info::StartValue::String({s:?})")),
-                None,
-                None,
-            ),
-        };
-        let option = |v: Option<String>| v.map_or("None".to_string(), |v| format!("Some({v})"));
-        let causality = format!("{:?}", variable.causality);
-        let variability = format!("{:?}", variable.variability);
-        let initial = option(variable.initial.map(|i| format!("{md}::Initial::{i:?}")));
-        let _ = writeln!(
-            out,
-            "        {md}::info::VariableInfo {{ name: {:?}, value_reference: {}, kind: {md}::ValueKind::{kind}, \
-             causality: {md}::Causality::{causality}, variability: {md}::Variability::{variability}, \
-             initial: {initial}, start: {}, min: {}, max: {} }},",
-            variable.name,
-            variable.value_reference,
-            option(start),
-            option(min.map(|m| format!("{m:?}"))),
-            option(max.map(|m| format!("{m:?}"))),
-        );
+        write_variable_info(out, variable);
     }
     let _ = writeln!(out, "    ],");
     let _ = writeln!(out, "    log_categories: &[");
@@ -210,6 +193,76 @@ pub fn generate(description: &ModelDescription, path: &str) -> Result<String, Co
         let _ = writeln!(out, "        {:?},", category.name);
     }
     let _ = writeln!(out, "    ],");
+    write_reference_index(out, &variables);
+    let _ = writeln!(out, "}};");
+}
+
+/// `Some(text)` or `None` as Rust source.
+fn rust_option(value: Option<String>) -> String {
+    value.map_or("None".to_string(), |v| format!("Some({v})"))
+}
+
+/// One `VariableInfo` entry of the table.
+fn write_variable_info(out: &mut String, variable: &ScalarVariable) {
+    let (kind, start, min, max) = start_and_limits(&variable.value);
+    let causality = format!("{:?}", variable.causality);
+    let variability = format!("{:?}", variable.variability);
+    let initial = rust_option(variable.initial.map(|i| format!("{MD}::Initial::{i:?}")));
+    let _ = writeln!(
+        out,
+        "        {MD}::info::VariableInfo {{ name: {:?}, value_reference: {}, kind: {MD}::ValueKind::{kind}, \
+         causality: {MD}::Causality::{causality}, variability: {MD}::Variability::{variability}, \
+         initial: {initial}, start: {}, min: {}, max: {} }},",
+        variable.name,
+        variable.value_reference,
+        rust_option(start),
+        rust_option(min.map(|m| format!("{m:?}"))),
+        rust_option(max.map(|m| format!("{m:?}"))),
+    );
+}
+
+/// The kind's name, the start value as a `StartValue` expression, and min and max (as
+/// `f64`, which holds every `i32` exactly) of a variable's type element.
+fn start_and_limits(
+    value: &VariableValue,
+) -> (&'static str, Option<String>, Option<f64>, Option<f64>) {
+    match value {
+        VariableValue::Real(r) => (
+            "Real",
+            r.start
+                .map(|s| format!("{MD}::info::StartValue::Real({s:?})")),
+            r.min,
+            r.max,
+        ),
+        VariableValue::Integer(i) => (
+            "Integer",
+            i.start
+                .map(|s| format!("{MD}::info::StartValue::Integer({s})")),
+            i.min.map(f64::from),
+            i.max.map(f64::from),
+        ),
+        VariableValue::Boolean(b) => (
+            "Boolean",
+            b.start
+                .map(|s| format!("{MD}::info::StartValue::Boolean({s})")),
+            None,
+            None,
+        ),
+        VariableValue::String(s) => (
+            "String",
+            s.start
+                .as_ref()
+                .map(|s| format!("{MD}::info::StartValue::String({s:?})")),
+            None,
+            None,
+        ),
+    }
+}
+
+/// `by_reference`: per kind, a table from value reference to 1-based position in the sorted
+/// `variables` (0: no variable), or `None` where the largest reference is too large for a
+/// table or the positions do not fit a `u16` (the export layer then binary-searches).
+fn write_reference_index(out: &mut String, variables: &[&ScalarVariable]) {
     let _ = writeln!(out, "    by_reference: [");
     for kind in crate::ValueKind::ALL {
         let of_kind: Vec<(usize, u32)> = variables
@@ -240,8 +293,6 @@ pub fn generate(description: &ModelDescription, path: &str) -> Result<String, Co
         }
     }
     let _ = writeln!(out, "    ],");
-    let _ = writeln!(out, "}};");
-    Ok(out)
 }
 
 /// The whole job of an FMU crate's build script: read `xml`, check it, write the generated
