@@ -8,132 +8,108 @@
 use nalgebra::{DMatrix, DMatrixView};
 
 use super::blocks::{BLOCK, GEMM_MIN, dot, row, row_mut};
-use super::memberships::bell_kernel;
 use super::tensor::tensor_product;
 use super::trainer::Trainer;
 use crate::error::AnfisError;
 use crate::lse::MATLAB_RIDGE;
-use crate::mf::BellMf;
 
 impl Trainer {
     /// Evaluate all MFs and their derivatives, the normalised strengths and the LSE sums.
     pub(super) fn forward(&mut self, alpha: &[f64]) {
-        let (n, t, q, p) = (self.n, self.t, self.q, self.p);
         self.g.fill(0.0);
         self.aty.fill(0.0);
         for b in 0..self.nb {
             let len = self.block_len(b);
-            let xs = &self.xs[b * n * BLOCK..(b + 1) * n * BLOCK];
-            let nu = &mut self.nu[b * t * BLOCK..(b + 1) * t * BLOCK];
-            let dn = &mut self.dn[b * 3 * t * BLOCK..(b + 1) * 3 * t * BLOCK];
-            let alive = &mut self.alive[b * BLOCK..(b + 1) * BLOCK];
-            alive.fill(0.0);
-            alive[..len].fill(1.0);
-            for (j, (&m, &o)) in self.mcount.iter().zip(&self.offs).enumerate() {
-                let x = row(xs, j, len);
-                for k in o..o + m {
-                    let mf = BellMf::new(alpha[3 * k], alpha[3 * k + 1], alpha[3 * k + 2]);
-                    let (da, rest) = dn[3 * k * BLOCK..(3 * k + 3) * BLOCK].split_at_mut(BLOCK);
-                    let (db, dc) = rest.split_at_mut(BLOCK);
-                    let (s, rest) = self.tmp.split_at_mut(BLOCK);
-                    let lg = &mut rest[..BLOCK];
-                    bell_kernel(x, mf, row_mut(nu, k, len), da, db, dc, s, lg);
+            self.evaluate_memberships(b, len, alpha);
+            self.accumulate_pair_products(b, len);
+            self.accumulate_target_products(b, len);
+        }
+    }
+
+    /// `G += (pair products of the first inputs) (pair products of the last inputs (x)
+    /// xt_i xt_j)^T` over block `b`: the distinct values of `A^T A`.
+    fn accumulate_pair_products(&mut self, b: usize, len: usize) {
+        let (t, q) = (self.t, self.q);
+        let nu = &self.nu[b * t * BLOCK..(b + 1) * t * BLOCK];
+        // Distinct products wbar_k wbar_l, per input nu_a nu_b.
+        let mut prow = 0;
+        for (pr, &o) in self.pairs.iter().zip(&self.offs) {
+            for &(a, bb) in pr {
+                let (ra, rb) = (row(nu, o + a, len), row(nu, o + bb, len));
+                for ((d, x), y) in row_mut(&mut self.pp, prow, len).iter_mut().zip(ra).zip(rb) {
+                    *d = x * y;
                 }
-                // Normalise input j: nu = mu / s_j; 1 / s_j is kept for the backward pass
-                // (dn holds dmu unscaled).
-                let inv = &mut self.sinv[(b * n + j) * BLOCK..(b * n + j) * BLOCK + len];
-                inv.copy_from_slice(row(nu, o, len));
-                for k in o + 1..o + m {
-                    for (s, v) in inv.iter_mut().zip(row(nu, k, len)) {
-                        *s += v;
-                    }
-                }
-                for (s, al) in inv.iter_mut().zip(alive.iter_mut()) {
-                    let pos = *s > 0.0;
-                    *s = if pos { 1.0 / *s } else { 0.0 };
-                    *al = if pos { *al } else { 0.0 };
-                }
-                for k in o..o + m {
-                    for (v, s) in row_mut(nu, k, len).iter_mut().zip(inv.iter()) {
-                        *v *= s;
-                    }
+                prow += 1;
+            }
+        }
+        let mut start = 0;
+        let pfactors: Vec<(&[f64], usize)> = self
+            .pairs
+            .iter()
+            .map(|pr| {
+                let s = &self.pp[start * BLOCK..(start + pr.len()) * BLOCK];
+                start += pr.len();
+                (s, pr.len())
+            })
+            .collect();
+        // Left factor: products over the inputs before the split; right factor: products
+        // over the inputs after it, times the xt_i xt_j. G += Left Right^T.
+        let vq = &self.vq[b * q * BLOCK..(b + 1) * q * BLOCK];
+        let (lf, rf) = pfactors.split_at(self.split);
+        tensor_product(lf, len, &mut self.sa, &mut self.sb, &mut self.z);
+        let mut rf = rf.to_vec();
+        rf.push((vq, q));
+        tensor_product(&rf, len, &mut self.sa, &mut self.sb, &mut self.w);
+        let (hl, hrq) = (self.hl, self.hr * q);
+        if hl > GEMM_MIN && hrq > GEMM_MIN && len > GEMM_MIN {
+            // nalgebra hands this to matrixmultiply (run-time AVX2 / AVX-512 kernels).
+            // G^T += W Z^T: the operand read across its sample-contiguous rows in
+            // packing is the smaller one.
+            let wc = DMatrixView::from_slice_with_strides(&self.w, hrq, len, BLOCK, 1);
+            let zc = DMatrixView::from_slice_with_strides(&self.z, len, hl, 1, BLOCK);
+            self.g.gemm(1.0, &wc, &zc, 1.0);
+        } else {
+            for i in 0..hl {
+                let zr = row(&self.z, i, len);
+                for j in 0..hrq {
+                    self.g[(j, i)] += dot(zr, row(&self.w, j, len));
                 }
             }
-            let nu: &[f64] = nu;
-            let factors: Vec<(&[f64], usize)> = self
-                .mcount
-                .iter()
-                .zip(&self.offs)
-                .map(|(&m, &o)| (&nu[o * BLOCK..(o + m) * BLOCK], m))
-                .collect();
-            // Distinct products wbar_k wbar_l, per input nu_a nu_b.
-            let mut prow = 0;
-            for (pr, &o) in self.pairs.iter().zip(&self.offs) {
-                for &(a, bb) in pr {
-                    let (ra, rb) = (row(nu, o + a, len), row(nu, o + bb, len));
-                    for ((d, x), y) in row_mut(&mut self.pp, prow, len).iter_mut().zip(ra).zip(rb) {
-                        *d = x * y;
-                    }
-                    prow += 1;
-                }
-            }
-            let mut start = 0;
-            let pfactors: Vec<(&[f64], usize)> = self
-                .pairs
-                .iter()
-                .map(|pr| {
-                    let s = &self.pp[start * BLOCK..(start + pr.len()) * BLOCK];
-                    start += pr.len();
-                    (s, pr.len())
-                })
-                .collect();
-            // Left factor: products over the inputs before the split; right factor: products
-            // over the inputs after it, times the xt_i xt_j. G += Left Right^T.
-            let vq = &self.vq[b * q * BLOCK..(b + 1) * q * BLOCK];
-            let (lf, rf) = pfactors.split_at(self.split);
+        }
+    }
+
+    /// `A^T y` over block `b`.
+    fn accumulate_target_products(&mut self, b: usize, len: usize) {
+        let (t, p) = (self.t, self.p);
+        let nu = &self.nu[b * t * BLOCK..(b + 1) * t * BLOCK];
+        let factors: Vec<(&[f64], usize)> = self
+            .mcount
+            .iter()
+            .zip(&self.offs)
+            .map(|(&m, &o)| (&nu[o * BLOCK..(o + m) * BLOCK], m))
+            .collect();
+        // A^T y: sum_p wbar_k xt_i y with wbar = (nu products of the first inputs) (x)
+        // (nu products of the last inputs), as (last (x) xy) first^T.
+        let xy = &self.xy[b * p * BLOCK..(b + 1) * p * BLOCK];
+        let (lf, rf) = factors.split_at(self.asplit);
+        let (al, ar) = (self.arows_l, self.arows_r * p);
+        if lf.is_empty() {
+            self.z[..len].fill(1.0);
+        } else {
             tensor_product(lf, len, &mut self.sa, &mut self.sb, &mut self.z);
-            let mut rf = rf.to_vec();
-            rf.push((vq, q));
-            tensor_product(&rf, len, &mut self.sa, &mut self.sb, &mut self.w);
-            let (hl, hrq) = (self.hl, self.hr * q);
-            if hl > GEMM_MIN && hrq > GEMM_MIN && len > GEMM_MIN {
-                // nalgebra hands this to matrixmultiply (run-time AVX2 / AVX-512 kernels).
-                // G^T += W Z^T: the operand read across its sample-contiguous rows in
-                // packing is the smaller one.
-                let wc = DMatrixView::from_slice_with_strides(&self.w, hrq, len, BLOCK, 1);
-                let zc = DMatrixView::from_slice_with_strides(&self.z, len, hl, 1, BLOCK);
-                self.g.gemm(1.0, &wc, &zc, 1.0);
-            } else {
-                for i in 0..hl {
-                    let zr = row(&self.z, i, len);
-                    for j in 0..hrq {
-                        self.g[(j, i)] += dot(zr, row(&self.w, j, len));
-                    }
-                }
-            }
-            // A^T y: sum_p wbar_k xt_i y with wbar = (nu products of the first inputs) (x)
-            // (nu products of the last inputs), as (last (x) xy) first^T.
-            let xy = &self.xy[b * p * BLOCK..(b + 1) * p * BLOCK];
-            let (lf, rf) = factors.split_at(self.asplit);
-            let (al, ar) = (self.arows_l, self.arows_r * p);
-            if lf.is_empty() {
-                self.z[..len].fill(1.0);
-            } else {
-                tensor_product(lf, len, &mut self.sa, &mut self.sb, &mut self.z);
-            }
-            let mut rf = rf.to_vec();
-            rf.push((xy, p));
-            tensor_product(&rf, len, &mut self.sa, &mut self.sb, &mut self.w);
-            if al > GEMM_MIN && ar > GEMM_MIN && len > GEMM_MIN {
-                let wc = DMatrixView::from_slice_with_strides(&self.w, ar, len, BLOCK, 1);
-                let zc = DMatrixView::from_slice_with_strides(&self.z, len, al, 1, BLOCK);
-                self.aty.gemm(1.0, &wc, &zc, 1.0);
-            } else {
-                for i in 0..al {
-                    let zr = row(&self.z, i, len);
-                    for j in 0..ar {
-                        self.aty[(j, i)] += dot(zr, row(&self.w, j, len));
-                    }
+        }
+        let mut rf = rf.to_vec();
+        rf.push((xy, p));
+        tensor_product(&rf, len, &mut self.sa, &mut self.sb, &mut self.w);
+        if al > GEMM_MIN && ar > GEMM_MIN && len > GEMM_MIN {
+            let wc = DMatrixView::from_slice_with_strides(&self.w, ar, len, BLOCK, 1);
+            let zc = DMatrixView::from_slice_with_strides(&self.z, len, al, 1, BLOCK);
+            self.aty.gemm(1.0, &wc, &zc, 1.0);
+        } else {
+            for i in 0..al {
+                let zr = row(&self.z, i, len);
+                for j in 0..ar {
+                    self.aty[(j, i)] += dot(zr, row(&self.w, j, len));
                 }
             }
         }

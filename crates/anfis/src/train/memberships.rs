@@ -1,5 +1,8 @@
-//! The MF values and derivatives of the forward pass.
+//! The first half of the forward pass: MF values and derivatives and the normalised strengths,
+//! kept per block for the least squares and the backward pass.
 
+use super::blocks::{BLOCK, row, row_mut};
+use super::trainer::Trainer;
 use crate::fastmath;
 use crate::mf::BellMf;
 
@@ -12,7 +15,7 @@ use crate::mf::BellMf;
 /// measurable.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-pub(super) fn bell_kernel(
+fn bell_kernel(
     x: &[f64],
     mf: BellMf,
     mu: &mut [f64],
@@ -50,5 +53,48 @@ pub(super) fn bell_kernel(
         da[i] = if zero { 0.0 } else { q * two_b_over_a };
         db[i] = if zero { 0.0 } else { -lg[i] * q };
         dc[i] = if zero { 0.0 } else { two_b * q * rd };
+    }
+}
+impl Trainer {
+    /// Block `b` (`len` samples) with premise parameters `alpha`: `mu` normalised per input
+    /// into `nu`, the unscaled derivatives into `dn`, `1 / s_j` into `sinv`, and `alive`.
+    pub(super) fn evaluate_memberships(&mut self, b: usize, len: usize, alpha: &[f64]) {
+        let (n, t) = (self.n, self.t);
+        let xs = &self.xs[b * n * BLOCK..(b + 1) * n * BLOCK];
+        let nu = &mut self.nu[b * t * BLOCK..(b + 1) * t * BLOCK];
+        let dn = &mut self.dn[b * 3 * t * BLOCK..(b + 1) * 3 * t * BLOCK];
+        let alive = &mut self.alive[b * BLOCK..(b + 1) * BLOCK];
+        alive.fill(0.0);
+        alive[..len].fill(1.0);
+        for (j, (&m, &o)) in self.mcount.iter().zip(&self.offs).enumerate() {
+            let x = row(xs, j, len);
+            for k in o..o + m {
+                let mf = BellMf::new(alpha[3 * k], alpha[3 * k + 1], alpha[3 * k + 2]);
+                let (da, rest) = dn[3 * k * BLOCK..(3 * k + 3) * BLOCK].split_at_mut(BLOCK);
+                let (db, dc) = rest.split_at_mut(BLOCK);
+                let (s, rest) = self.tmp.split_at_mut(BLOCK);
+                let lg = &mut rest[..BLOCK];
+                bell_kernel(x, mf, row_mut(nu, k, len), da, db, dc, s, lg);
+            }
+            // Normalise input j: nu = mu / s_j; 1 / s_j is kept for the backward pass
+            // (dn holds dmu unscaled).
+            let inv = &mut self.sinv[(b * n + j) * BLOCK..(b * n + j) * BLOCK + len];
+            inv.copy_from_slice(row(nu, o, len));
+            for k in o + 1..o + m {
+                for (s, v) in inv.iter_mut().zip(row(nu, k, len)) {
+                    *s += v;
+                }
+            }
+            for (s, al) in inv.iter_mut().zip(alive.iter_mut()) {
+                let pos = *s > 0.0;
+                *s = if pos { 1.0 / *s } else { 0.0 };
+                *al = if pos { *al } else { 0.0 };
+            }
+            for k in o..o + m {
+                for (v, s) in row_mut(nu, k, len).iter_mut().zip(inv.iter()) {
+                    *v *= s;
+                }
+            }
+        }
     }
 }
