@@ -158,29 +158,24 @@ fn jacobi_by_hand(bias: f64, from: f64, stop: f64) -> Vec<f64> {
     );
     let mut heading = vec![execution.get(&psi).unwrap().as_f64()];
     let steps = (stop * 10.0).round() as u64;
+    // What the connection brought, gear.delta, with the bias added.
+    let biased = |execution: &mut Execution| {
+        let delta = execution.get(&gear_delta).unwrap().as_f64();
+        let value = Value::Real(delta + bias);
+        execution
+            .set(ship_delta.slave, &ship_delta.variable, &value)
+            .unwrap();
+    };
     for n in 0..steps {
-        let time = n as f64 / 10.0;
-        if time >= from - 1e-9 {
-            // The connection brought gear.delta; the modifier adds the bias to it, now.
-            let delta = execution.get(&gear_delta).unwrap().as_f64();
-            execution
-                .set(
-                    ship_delta.slave,
-                    &ship_delta.variable,
-                    &Value::Real(delta + bias),
-                )
-                .unwrap();
+        let biasing = n as f64 / 10.0 >= from - 1e-9;
+        if biasing {
+            // The modifier writes the biased value as its event fires, before the step.
+            biased(&mut execution);
         }
         execution.step(None).unwrap();
-        if time >= from - 1e-9 {
-            let delta = execution.get(&gear_delta).unwrap().as_f64();
-            execution
-                .set(
-                    ship_delta.slave,
-                    &ship_delta.variable,
-                    &Value::Real(delta + bias),
-                )
-                .unwrap();
+        if biasing {
+            // And the transfer after the step goes through it.
+            biased(&mut execution);
         }
         heading.push(execution.get(&psi).unwrap().as_f64());
     }
