@@ -126,10 +126,7 @@ impl Simulation {
 
     /// The communication step, s.
     pub fn step(mut self, step: f64) -> Result<Self, ExecutionError> {
-        if !(step.is_finite() && step > 0.0) {
-            return Err(ExecutionError::InvalidStep(step));
-        }
-        self.execution.set_step_size(step);
+        self.execution.set_step_size(step)?;
         Ok(self)
     }
 

@@ -241,3 +241,21 @@ fn a_reset_system_runs_a_scenario_again_bit_for_bit() {
         assert_eq!(bits(first), bits(second), "t = {}", first[0]);
     }
 }
+
+#[test]
+fn a_step_that_is_not_a_positive_number_of_seconds_is_refused() {
+    common::packed_fmus_exist();
+    let system = std::path::Path::new(common::ROOT).join("experiments/a1-1/SystemStructure.ssd");
+    for step in [0.0, -0.1, f64::NAN, f64::INFINITY] {
+        let error = cosim::Simulation::load(&system)
+            .unwrap()
+            .step(step)
+            .err()
+            .expect("refused");
+        assert!(
+            matches!(error, cosim::execution::ExecutionError::InvalidStep(s) if s.to_bits() == step.to_bits()),
+            "{step}: {error}"
+        );
+    }
+    assert!(cosim::Simulation::load(&system).unwrap().step(0.05).is_ok());
+}

@@ -15,9 +15,7 @@ impl Execution {
         step: f64,
     ) -> Result<(Execution, Vec<Binding>), ExecutionError> {
         structure.validate()?;
-        if !(step.is_finite() && step > 0.0) {
-            return Err(ExecutionError::InvalidStep(step));
-        }
+        let step = super::valid_step(step)?;
         let (fmus, slaves) = instantiate(structure)?;
         let names: Vec<String> = slaves.iter().map(|s| s.name().to_string()).collect();
         let mut links = Vec::new();

@@ -137,8 +137,9 @@ impl Execution {
     }
 
     /// The communication step (before `initialize`).
-    pub fn set_step_size(&mut self, step: f64) {
-        self.step = step;
+    pub fn set_step_size(&mut self, step: f64) -> Result<(), ExecutionError> {
+        self.step = valid_step(step)?;
+        Ok(())
     }
 
     pub fn step_size(&self) -> f64 {
@@ -308,6 +309,15 @@ impl Execution {
         Ok(self
             .connections
             .transfer_all(&mut self.slaves, &self.modifiers, &mut self.timings)?)
+    }
+}
+
+/// `step` if it is a positive, finite number of seconds.
+fn valid_step(step: f64) -> Result<f64, ExecutionError> {
+    if step.is_finite() && step > 0.0 {
+        Ok(step)
+    } else {
+        Err(ExecutionError::InvalidStep(step))
     }
 }
 
