@@ -125,6 +125,18 @@ fn the_runs_at_sea_go_through_and_keep_the_course() {
         );
         let inconsistent = (0..psi.len()).map(|k| (psi_m[k] - psi[k] - wave[k]).abs());
         assert!(inconsistent.fold(0.0, f64::max) < 1e-15, "{id}");
+        // The rate gyro sees the wave yaw rate too.
+        let (r, r_m, wave_rate) = (
+            column("ship.r"),
+            column("sensors.r_m"),
+            column("sea.r_wave"),
+        );
+        let inconsistent = (0..r.len()).map(|k| (r_m[k] - r[k] - wave_rate[k]).abs());
+        assert!(inconsistent.fold(0.0, f64::max) < 1e-15, "{id}");
+        assert!(
+            wave_rate.iter().any(|w| w.abs() > 1e-3),
+            "{id}: no wave yaw rate"
+        );
         assert!(wave.iter().any(|w| w.abs() > 1e-3), "{id}: no wave yaw");
         if run.configuration.compensator == "off" {
             assert_eq!(m.max_abs_c_deg, 0.0, "{id}");
@@ -132,8 +144,10 @@ fn the_runs_at_sea_go_through_and_keep_the_course() {
             assert!(m.max_abs_c_deg > 0.0, "{id}");
         }
         if run.system.course_change_deg == 0.0 && run.configuration.scenario == "healthy" {
-            // The healthy ship holds its course in every sea state.
-            assert!(m.rms_heading_error_deg < 0.5, "{id}: {m:?}");
+            // The healthy ship holds its course in every sea state, if loosely: without a wave
+            // filter the rate gyro's wave yaw rate drives the rudder (B7-3 measures the filter).
+            assert!(m.rms_heading_error_deg < 1.2, "{id}: {m:?}");
+            assert!(m.settled_max_abs_heading_error_deg < 3.0, "{id}: {m:?}");
         }
     }
 }

@@ -138,8 +138,8 @@ impl SeaRun {
 }
 
 /// The variables recorded at sea: those of the calm runs, the ship's position, the wave yaw
-/// and elevation, and the heading the controller measures.
-pub const SEA_VARIABLES: [&str; 14] = [
+/// and its rate, the elevation, and the heading and yaw rate the controller measures.
+pub const SEA_VARIABLES: [&str; 17] = [
     "ship.psi",
     "rcs.psi_d",
     "ship.r",
@@ -152,8 +152,11 @@ pub const SEA_VARIABLES: [&str; 14] = [
     "ship.north",
     "ship.east",
     "sea.psi_wave",
+    "sea.r_wave",
     "sea.zeta",
     "sensors.psi_m",
+    "sensors.r_m",
+    "sensors.delta_m",
 ];
 
 /// The metrics of a recorded run at sea (the definitions of [`closed_loop::SeaMetrics`]), from

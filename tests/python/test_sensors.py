@@ -1,6 +1,7 @@
-"""The Sensors FMU in fmpy and libcosim, exactly: its measured heading is psi + psi_wave bit for
-bit (psi itself in calm water), r_m and delta_m pass r and delta through, and the model
-description declares the direct feedthrough. test_fmus.py checks it against its packed
+"""The Sensors FMU in fmpy and libcosim, exactly: with its defaults (error-free, 10 Hz, stepped at
+0.1 s) its measured heading is psi + psi_wave bit for bit (psi itself in calm water), its yaw
+rate r + r_wave, delta_m passes delta through, and the model description declares the direct
+feedthrough. test_fmus.py checks it against its packed
 reference within a tolerance, like every FMU; here the tolerance is zero."""
 
 import zipfile
@@ -25,7 +26,8 @@ def _reference_input(scratch):
 def _expected(inputs):
     """The measurements of ideal sensors for each row of inputs."""
     psi, wave = inputs["psi"], inputs["psi_wave"]
-    return np.where(wave == 0.0, psi, psi + wave), inputs["r"], inputs["delta"]
+    r, wave_rate = inputs["r"], inputs["r_wave"]
+    return np.where(wave == 0.0, psi, psi + wave), np.where(wave_rate == 0.0, r, r + wave_rate), inputs["delta"]
 
 
 def _same_bits(a, b):
@@ -35,7 +37,7 @@ def _same_bits(a, b):
 def test_the_outputs_depend_directly_on_the_inputs():
     description = read_model_description(str(SENSORS))
     dependencies = {o.variable.name: sorted(d.name for d in o.dependencies) for o in description.outputs}
-    assert dependencies == {"psi_m": ["psi", "psi_wave"], "r_m": ["r"], "delta_m": ["delta"]}
+    assert dependencies == {"psi_m": ["psi", "psi_wave"], "r_m": ["r", "r_wave"], "delta_m": ["delta"]}
 
 
 def test_fmpy_measures_the_reference_motion_exactly(scratch):
@@ -53,6 +55,7 @@ def test_fmpy_measures_the_reference_motion_exactly(scratch):
     assert _same_bits(result["psi_m"][1:][calm], inputs["psi"][calm]).all()
     # Where the waves are, the measured heading is not the true one.
     assert (result["psi_m"][1:][~calm] != inputs["psi"][~calm]).all()
+    assert (result["r_m"][1:][~calm] != inputs["r"][~calm]).all()
 
 
 def test_libcosim_measures_the_reference_motion_exactly(scratch):
@@ -69,7 +72,7 @@ def test_libcosim_measures_the_reference_motion_exactly(scratch):
     assert execution.add_manipulator(manipulator)
     observer = CosimObserver.create_last_value()
     assert execution.add_observer(observer)
-    names = ["psi", "r", "delta", "psi_wave"]
+    names = ["psi", "r", "delta", "psi_wave", "r_wave"]
     outputs = [by_name[n].valueReference for n in ["psi_m", "r_m", "delta_m"]]
     expected = np.column_stack(_expected(inputs))
     rows = 1500

@@ -190,36 +190,58 @@ fn rcs_b6_2() -> Result<Case> {
     })
 }
 
+/// The stand-in wave yaw's harmonics: amplitude (deg), frequency (rad/s), phase (rad).
+const STAND_IN_HARMONICS: [(f64, f64, f64); 3] =
+    [(0.6, 0.5, 0.3), (0.4, 0.65, 1.9), (0.25, 0.8, 4.2)];
+
 /// A stand-in for the SeaState's first-order wave yaw, rad: three harmonics of 0.6, 0.4 and
 /// 0.25 deg at 0.5, 0.65 and 0.8 rad/s (wave periods of 8 to 13 s), from t = 100 s on; exactly
 /// 0 before, so that the first third of the run is calm water.
 fn wave_yaw_stand_in(t: f64) -> f64 {
-    const HARMONICS: [(f64, f64, f64); 3] = [(0.6, 0.5, 0.3), (0.4, 0.65, 1.9), (0.25, 0.8, 4.2)];
     if t < 100.0 - 1e-9 {
         return 0.0;
     }
-    HARMONICS
+    STAND_IN_HARMONICS
         .iter()
         .map(|(degrees, frequency, phase)| degrees.to_radians() * (frequency * t + phase).sin())
         .sum()
 }
 
+/// The rate of [`wave_yaw_stand_in`], rad/s: its exact derivative, 0 before t = 100 s.
+fn wave_yaw_rate_stand_in(t: f64) -> f64 {
+    if t < 100.0 - 1e-9 {
+        return 0.0;
+    }
+    STAND_IN_HARMONICS
+        .iter()
+        .map(|(degrees, frequency, phase)| {
+            degrees.to_radians() * frequency * (frequency * t + phase).cos()
+        })
+        .sum()
+}
+
 /// The input of the Sensors' reference experiment: the ship's motion in the paper's run B6-2
-/// (the plain Rust closed loop, as for the RcsController) and the stand-in wave yaw.
+/// (the plain Rust closed loop, as for the RcsController) and the stand-in wave yaw and its
+/// rate.
 fn sensors_motion() -> Result<TimeSeries> {
     let measurements = rcs_measurements()?;
     let origin = "the B6-2 closed loop";
     let [psi, r, delta] = ["psi", "r", "delta"].map(|n| measurements.require(n, origin));
     let (psi, r, delta) = (psi?, r?, delta?);
     let mut series = TimeSeries::new(
-        ["time", "psi", "r", "delta", "psi_wave"]
+        ["time", "psi", "r", "delta", "psi_wave", "r_wave"]
             .map(String::from)
             .to_vec(),
     );
     for (k, t) in measurements.time().into_iter().enumerate() {
-        series
-            .rows
-            .push(vec![t, psi[k], r[k], delta[k], wave_yaw_stand_in(t)]);
+        series.rows.push(vec![
+            t,
+            psi[k],
+            r[k],
+            delta[k],
+            wave_yaw_stand_in(t),
+            wave_yaw_rate_stand_in(t),
+        ]);
     }
     Ok(series)
 }
@@ -230,11 +252,11 @@ fn sensors_motion() -> Result<TimeSeries> {
 fn sensors_b6_2_waves() -> Result<Case> {
     use sensors::{SensorFaults, Sensors, SensorsConfig, TrueMotion};
     let input = data_dir("Sensors").join("b6_2_waves_input.csv");
-    let columns = ["psi", "r", "delta", "psi_wave"].map(|n| read_input(&input, n));
-    let [psi, r, delta, psi_wave] = columns;
-    let (psi, r, delta, psi_wave) = (psi?, r?, delta?, psi_wave?);
-    // The FMU's defaults: continuous sensors without errors (not sampled, so each row is
-    // the measurement of its inputs at once).
+    let columns = ["psi", "r", "delta", "psi_wave", "r_wave"].map(|n| read_input(&input, n));
+    let [psi, r, delta, psi_wave, r_wave] = columns;
+    let (psi, r, delta, psi_wave, r_wave) = (psi?, r?, delta?, psi_wave?, r_wave?);
+    // The FMU's defaults: error-free sensors at 10 Hz. The input rows are on that grid, so
+    // each row is the sample of its own inputs.
     let sensors = Sensors::new(SensorsConfig::IDEAL, SensorFaults::NONE, 0.0)?;
     let measure = |k: usize| {
         sensors.measure(&TrueMotion {
@@ -242,6 +264,7 @@ fn sensors_b6_2_waves() -> Result<Case> {
             yaw_rate: r[k],
             rudder: delta[k],
             wave_yaw: psi_wave[k],
+            wave_yaw_rate: r_wave[k],
         })
     };
     let names = ["time", "psi_m", "r_m", "delta_m"];

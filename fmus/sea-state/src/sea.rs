@@ -229,6 +229,9 @@ pub struct WaveState {
     pub elevation: f64,
     /// First-order wave-induced yaw, rad.
     pub yaw: f64,
+    /// Its rate, rad/s: the exact derivative of the harmonic sum with the ship's motion as the
+    /// last step held it (each phase advances at its encounter frequency).
+    pub yaw_rate: f64,
     /// Squared envelope `|sum a_k exp(i theta_k)|²`, m².
     pub envelope: f64,
     /// Squared envelope of the reflected waves `|sum R_k a_k exp(i theta_k)|²`, m², with
@@ -301,6 +304,10 @@ pub struct SeaState {
     /// `distance`).
     yaw_gain_re: Vec<f64>,
     yaw_gain_im: Vec<f64>,
+    /// The same gains times the phase rate, `-re theta'` and `-im theta'`: the yaw rate is
+    /// `sum rate_sin sin(theta) + rate_cos cos(theta)`.
+    yaw_rate_gain_sin: Vec<f64>,
+    yaw_rate_gain_cos: Vec<f64>,
     /// Each component's amplitude times the share the hull reflects, m: the amplitudes of
     /// the drift envelope.
     drift_amplitude: Vec<f64>,
@@ -322,6 +329,8 @@ impl PartialEq for SeaState {
             && self.yaw_gain_re == other.yaw_gain_re
             && self.drift_amplitude == other.drift_amplitude
             && self.yaw_gain_im == other.yaw_gain_im
+            && self.yaw_rate_gain_sin == other.yaw_rate_gain_sin
+            && self.yaw_rate_gain_cos == other.yaw_rate_gain_cos
             && self.wave_state == other.wave_state
             && self.gust_speed == other.gust_speed
     }
@@ -371,6 +380,8 @@ impl SeaState {
             },
             yaw_gain_re: Vec::new(),
             yaw_gain_im: Vec::new(),
+            yaw_rate_gain_sin: Vec::new(),
+            yaw_rate_gain_cos: Vec::new(),
             drift_amplitude: Vec::new(),
             wave_state: WaveState::default(),
             gust_speed: 0.0,
@@ -499,6 +510,8 @@ impl SeaState {
         let n = self.waves.len();
         self.yaw_gain_re.resize(n, 0.0);
         self.yaw_gain_im.resize(n, 0.0);
+        self.yaw_rate_gain_sin.resize(n, 0.0);
+        self.yaw_rate_gain_cos.resize(n, 0.0);
         let w0 = self.spectrum.peak_frequency();
         let centre = self.encounter_frequency(w0).abs().max(0.1 * w0);
         let lambda = self.params.wave_yaw_damping;
@@ -515,6 +528,18 @@ impl SeaState {
             let scale = k_w * we / (a * a + b * b) * amplitude;
             *re = scale * b;
             *im = scale * a;
+        }
+        // theta_k = phi_k + w_k (t - t0) - k_k x(t) advances at w_k - k_k dx/dt.
+        let rates = self.waves.frequency.iter().zip(&self.waves.wavenumber);
+        let rate_gains = self
+            .yaw_rate_gain_sin
+            .iter_mut()
+            .zip(self.yaw_rate_gain_cos.iter_mut());
+        let gains = self.yaw_gain_re.iter().zip(&self.yaw_gain_im);
+        for (((sin_gain, cos_gain), (re, im)), (w, k)) in rate_gains.zip(gains).zip(rates) {
+            let phase_rate = w - k * rate;
+            *sin_gain = -re * phase_rate;
+            *cos_gain = -im * phase_rate;
         }
     }
 
@@ -542,8 +567,8 @@ impl SeaState {
             sin_cos_into(&scratch.phase, &mut scratch.sine, &mut scratch.cosine);
             // Four partial sums each, in a fixed order: independent chains the processor can
             // overlap, and the same result on every build.
-            let (mut elevation, mut quadrature, mut yaw) =
-                ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+            let (mut elevation, mut quadrature, mut yaw, mut yaw_rate) =
+                ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
             let (mut reflected, mut reflected_quadrature) = ([0.0; LANES], [0.0; LANES]);
             let chunks = waves
                 .amplitude
@@ -552,12 +577,15 @@ impl SeaState {
                 .zip(scratch.cosine.chunks_exact(LANES))
                 .zip(self.yaw_gain_re.chunks_exact(LANES))
                 .zip(self.yaw_gain_im.chunks_exact(LANES))
-                .zip(self.drift_amplitude.chunks_exact(LANES));
-            for (((((a, s), c), re), im), r) in chunks {
+                .zip(self.drift_amplitude.chunks_exact(LANES))
+                .zip(self.yaw_rate_gain_sin.chunks_exact(LANES))
+                .zip(self.yaw_rate_gain_cos.chunks_exact(LANES));
+            for (((((((a, s), c), re), im), r), gs), gc) in chunks {
                 for lane in 0..LANES {
                     elevation[lane] += a[lane] * c[lane];
                     quadrature[lane] += a[lane] * s[lane];
                     yaw[lane] += re[lane] * c[lane] - im[lane] * s[lane];
+                    yaw_rate[lane] += gs[lane] * s[lane] + gc[lane] * c[lane];
                     reflected[lane] += r[lane] * c[lane];
                     reflected_quadrature[lane] += r[lane] * s[lane];
                 }
@@ -568,15 +596,18 @@ impl SeaState {
                 elevation[0] += waves.amplitude[i] * c;
                 quadrature[0] += waves.amplitude[i] * s;
                 yaw[0] += self.yaw_gain_re[i] * c - self.yaw_gain_im[i] * s;
+                yaw_rate[0] += self.yaw_rate_gain_sin[i] * s + self.yaw_rate_gain_cos[i] * c;
                 reflected[0] += self.drift_amplitude[i] * c;
                 reflected_quadrature[0] += self.drift_amplitude[i] * s;
             }
             let total = |x: [f64; LANES]| (x[0] + x[1]) + (x[2] + x[3]);
             let (elevation, quadrature, yaw) = (total(elevation), total(quadrature), total(yaw));
+            let yaw_rate = total(yaw_rate);
             let (reflected, reflected_quadrature) = (total(reflected), total(reflected_quadrature));
             wave_state = WaveState {
                 elevation,
                 yaw,
+                yaw_rate,
                 envelope: elevation * elevation + quadrature * quadrature,
                 reflected_envelope: reflected * reflected
                     + reflected_quadrature * reflected_quadrature,

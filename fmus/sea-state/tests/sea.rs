@@ -450,3 +450,59 @@ fn the_hull_reflects_short_waves_and_lets_long_ones_pass() {
     }
     assert_eq!(reflection_coefficient(0.0, 9.0), 0.0);
 }
+
+#[test]
+fn the_wave_yaw_rate_is_the_derivative_of_the_wave_yaw() {
+    // Central differences of psi_wave over 1 ms against the analytic r_wave, for a ship in
+    // head-on, beam and following seas (three encounter frequencies).
+    for heading in [0.0, 1.2, 3.5] {
+        let motion = ShipMotion {
+            heading,
+            speed: SERVICE_SPEED,
+            sway: 0.3,
+        };
+        let params = sea_state_5(SpectrumKind::IttcPiersonMoskowitz, 9.7);
+        let mut sea = SeaState::new(params, 0.0, motion).unwrap();
+        let dt = 1e-3;
+        let (mut worst, mut largest) = (0.0f64, 0.0f64);
+        let mut previous = sea.waves().yaw;
+        let mut previous_rate = sea.waves().yaw_rate;
+        for n in 0..60_000 {
+            sea.step(f64::from(n) * dt, dt, motion).unwrap();
+            let now = sea.waves();
+            if n % 2 == 1 {
+                // previous_rate is the rate at the midpoint of [now - 2 dt, now].
+                let difference = (now.yaw - previous) / (2.0 * dt);
+                worst = worst.max((difference - previous_rate).abs());
+                largest = largest.max(previous_rate.abs());
+                previous = now.yaw;
+            } else {
+                previous_rate = now.yaw_rate;
+            }
+        }
+        assert!(
+            largest > 1e-3,
+            "heading {heading}: r_wave up to {largest} rad/s"
+        );
+        assert!(
+            worst < 1e-5 * largest,
+            "heading {heading}: |difference - r_wave| up to {worst:e} of {largest:e} rad/s"
+        );
+    }
+}
+
+#[test]
+fn calm_water_has_no_wave_yaw_rate() {
+    let motion = ShipMotion {
+        heading: 0.4,
+        speed: SERVICE_SPEED,
+        sway: 0.0,
+    };
+    let mut params = sea_state_5(SpectrumKind::IttcPiersonMoskowitz, 9.7);
+    params.spectrum.significant_height = 0.0;
+    let mut sea = SeaState::new(params, 0.0, motion).unwrap();
+    for n in 0..10 {
+        sea.step(f64::from(n) * 0.1, 0.1, motion).unwrap();
+        assert_eq!(sea.waves().yaw_rate.to_bits(), 0.0f64.to_bits());
+    }
+}

@@ -5,8 +5,8 @@
 //! # Equations
 //!
 //! Each sensor `s` measures a true value `x`: the gyrocompass `psi + psi_wave` (the
-//! first-order wave yaw is body motion the compass sees), the rate gyro `r`, the indicator
-//! `delta`. A sensor with a sample rate `f_s > 0` takes samples at `t_k = k / f_s` and holds
+//! first-order wave yaw is body motion the compass sees), the rate gyro `r + r_wave`, the
+//! indicator `delta`. A sensor with a sample rate `f_s > 0` takes samples at `t_k = k / f_s` and holds
 //! each until the next:
 //!
 //! ```text
@@ -24,11 +24,8 @@
 //! output keeps the last sample before the onset, bit for bit (a sensor held from its very
 //! first sample keeps that one). Every fault acts on the first sample with `t_k >= onset`.
 //!
-//! With `f_s = 0`, the default, the sensor is not sampled: it measures continuously,
-//! `y(t) = Q(x(t) + bias + ramp(t) + step(t))`, and a held sensor keeps its value just before
-//! the onset (the inputs are held over a communication step, so that is the measurement of
-//! the inputs of the step containing the onset). White noise and the random walk need a grid
-//! and are refused without one.
+//! The sample rate must be positive: every sensor is sampled, [`DEFAULT_SAMPLE_RATE`] by
+//! default. A zero rate is refused with the parameter's name, like any other bad value.
 //!
 //! A zero term of either sign adds nothing, not even to the sign of a zero: in IEEE 754
 //! arithmetic `-0.0 + 0.0` is `+0.0`, so a plain sum would turn a heading of `-0.0` into
@@ -55,13 +52,10 @@
 //!
 //! # The rate gyro and the wave-induced yaw rate
 //!
-//! A rate gyro measures the body's yaw rate, and the wave-induced yaw is body motion, so a real
-//! one reads `r + d(psi_wave)/dt`. That derivative is not available here: the sea state hands
-//! over `psi_wave` only, and differencing it across communication steps would make `r_m`
-//! depend on the step size and lag it by half a step. So the rate gyro sees the low-frequency
-//! yaw rate only. This understates the wave-frequency content the autopilot's derivative path
-//! sees. The clean extension is an input `r_wave` (the sea state's analytic derivative of its
-//! harmonic sum), added with [`offset`], which keeps the calm-water path bit-identical.
+//! A rate gyro measures the body's yaw rate, and the wave-induced yaw is body motion, so it
+//! reads `r + r_wave`, where `r_wave = d(psi_wave)/dt` is the sea state's analytic derivative
+//! of its harmonic sum (an input, not a difference across communication steps, which would
+//! depend on the step and lag by half of it). In calm water `r_wave = 0` adds nothing.
 //!
 //! ```
 //! use sensors::{SensorFaults, SensorSpec, Sensors, SensorsConfig, TrueMotion};
@@ -72,7 +66,7 @@
 //!     ..SensorsConfig::IDEAL
 //! };
 //! let mut sensors = Sensors::new(config, SensorFaults::NONE, 0.0)?;
-//! let truth = TrueMotion { heading: 0.5, yaw_rate: 0.01, rudder: -0.1, wave_yaw: 0.0 };
+//! let truth = TrueMotion { heading: 0.5, yaw_rate: 0.01, rudder: -0.1, ..TrueMotion::default() };
 //! let first = sensors.measure(&truth);
 //! assert!(first.heading != 0.5 && (first.heading - 0.5).abs() < 0.01);
 //! assert_eq!((first.yaw_rate, first.rudder), (0.01, -0.1));
@@ -87,6 +81,10 @@ pub mod noise;
 
 pub use model_params::ParameterError;
 use serde::{Deserialize, Serialize};
+
+/// The sample rate of every sensor unless set, Hz: a common gyrocompass output rate, and the
+/// controller's own rate, so that a loop stepped at 0.1 s sees every sample as it is taken.
+pub const DEFAULT_SAMPLE_RATE: f64 = 10.0;
 
 /// The highest sample rate a sensor takes, Hz: far above any ship sensor's, and low enough
 /// that the longest step the export layer takes (10^5 s) stays a bounded amount of work.
@@ -110,6 +108,8 @@ pub struct TrueMotion {
     pub rudder: f64,
     /// First-order wave-induced yaw, rad, with the sign of the heading; 0 in calm water.
     pub wave_yaw: f64,
+    /// Its rate `d(psi_wave)/dt`, rad/s; 0 in calm water.
+    pub wave_yaw_rate: f64,
 }
 
 /// What the sensors report.
@@ -195,25 +195,25 @@ impl Sensor {
 }
 
 /// One sensor's sampling and errors, in the unit of its measurement (see the crate's
-/// equations). [`SensorSpec::IDEAL`] is the continuous, exact sensor.
+/// equations). [`SensorSpec::IDEAL`] is the exact sensor at the default rate.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SensorSpec {
-    /// Sample rate `f_s`, Hz; 0: not sampled (continuous). At most [`MAX_SAMPLE_RATE`].
+    /// Sample rate `f_s`, Hz: > 0 and at most [`MAX_SAMPLE_RATE`].
     pub sample_rate: f64,
     /// Quantisation step `q`; 0: none.
     pub quantum: f64,
-    /// White-noise standard deviation `sigma` per sample; needs a sample rate.
+    /// White-noise standard deviation `sigma` per sample.
     pub noise_sigma: f64,
     /// Constant bias.
     pub bias: f64,
-    /// Random-walk drift `sigma_rw`, per sqrt(s); needs a sample rate.
+    /// Random-walk drift `sigma_rw`, per sqrt(s).
     pub drift_sigma: f64,
 }
 
 impl SensorSpec {
-    /// A continuous sensor without errors.
+    /// A sensor without errors, sampled at [`DEFAULT_SAMPLE_RATE`].
     pub const IDEAL: SensorSpec = SensorSpec {
-        sample_rate: 0.0,
+        sample_rate: DEFAULT_SAMPLE_RATE,
         quantum: 0.0,
         noise_sigma: 0.0,
         bias: 0.0,
@@ -221,7 +221,7 @@ impl SensorSpec {
     };
 
     fn validate(&self, names: &Names) -> Result<(), ParameterError> {
-        model_params::non_negative(names.sample_rate, self.sample_rate)?;
+        model_params::positive(names.sample_rate, self.sample_rate)?;
         model_params::at_most(
             names.sample_rate,
             self.sample_rate,
@@ -232,18 +232,6 @@ impl SensorSpec {
         model_params::non_negative(names.noise_sigma, self.noise_sigma)?;
         model_params::finite(names.bias, self.bias)?;
         model_params::non_negative(names.drift_sigma, self.drift_sigma)?;
-        for (name, sigma) in [
-            (names.noise_sigma, self.noise_sigma),
-            (names.drift_sigma, self.drift_sigma),
-        ] {
-            if sigma > 0.0 && self.sample_rate == 0.0 {
-                return Err(ParameterError::OutOfRange {
-                    name,
-                    value: sigma,
-                    reason: "noise is drawn on the sample grid: it needs a sample rate > 0",
-                });
-            }
-        }
         Ok(())
     }
 }
@@ -262,7 +250,7 @@ pub struct SensorsConfig {
 }
 
 impl SensorsConfig {
-    /// Continuous sensors without errors.
+    /// Sensors without errors, sampled at [`DEFAULT_SAMPLE_RATE`].
     pub const IDEAL: SensorsConfig = SensorsConfig {
         heading: SensorSpec::IDEAL,
         yaw_rate: SensorSpec::IDEAL,
@@ -278,8 +266,8 @@ impl SensorsConfig {
         }
     }
 
-    /// Every rate, sigma and quantum must be finite and >= 0, a rate at most
-    /// [`MAX_SAMPLE_RATE`], a bias finite, and noise needs a sample rate.
+    /// Every rate must be finite, > 0 and at most [`MAX_SAMPLE_RATE`], every sigma and
+    /// quantum finite and >= 0, a bias finite.
     ///
     /// # Errors
     /// The first bad parameter, named as `<sensor>_<field>`, e.g. `heading_noise_sigma`.
@@ -340,14 +328,12 @@ impl ChannelFaults {
         }
     }
 
-    /// The step at `t`, or just before `t` when `before` (the left limit at a jump).
-    fn step(&self, t: f64, before: bool) -> f64 {
-        let on = if before {
-            t > self.step_onset
+    fn step(&self, t: f64) -> f64 {
+        if t >= self.step_onset {
+            self.step_size
         } else {
-            t >= self.step_onset
-        };
-        if on { self.step_size } else { 0.0 }
+            0.0
+        }
     }
 }
 
@@ -425,9 +411,9 @@ struct Channel {
     sensor: Sensor,
     spec: SensorSpec,
     faults: ChannelFaults,
-    /// Sampled: the index of the next sample to take.
+    /// The index of the next sample to take.
     next_index: i64,
-    /// Sampled: the last sample taken. Continuous: the value a hold keeps, once caught.
+    /// The last sample taken.
     held: Option<f64>,
     /// The index the random walk stands at, and its value there.
     walk_index: i64,
@@ -463,16 +449,12 @@ impl Channel {
         faults: ChannelFaults,
         start: f64,
     ) -> Result<Channel, SensorError> {
-        let first = if spec.sample_rate > 0.0 {
-            let x = grid_position(start, spec.sample_rate).ok_or(SensorError::OffTheGrid {
-                sensor,
-                time: start,
-                rate: spec.sample_rate,
-            })?;
-            floor_index(x)
-        } else {
-            0
-        };
+        let x = grid_position(start, spec.sample_rate).ok_or(SensorError::OffTheGrid {
+            sensor,
+            time: start,
+            rate: spec.sample_rate,
+        })?;
+        let first = floor_index(x);
         Ok(Channel {
             sensor,
             spec,
@@ -482,10 +464,6 @@ impl Channel {
             walk_index: first,
             walk: 0.0,
         })
-    }
-
-    fn sampled(&self) -> bool {
-        self.spec.sample_rate > 0.0
     }
 
     // |k| <= 2^52: the conversion is exact.
@@ -524,17 +502,9 @@ impl Channel {
         };
         let value = offset(truth, self.spec.bias);
         let value = offset(value, self.faults.ramp(t));
-        let value = offset(value, self.faults.step(t, false));
+        let value = offset(value, self.faults.step(t));
         let value = offset(value, walk);
         quantize(offset(value, noise), self.spec.quantum)
-    }
-
-    /// The continuous measurement of `truth` at `t` (just before `t` when `before`).
-    fn continuous(&self, t: f64, truth: f64, before: bool) -> f64 {
-        let value = offset(truth, self.spec.bias);
-        let value = offset(value, self.faults.ramp(t));
-        let value = offset(value, self.faults.step(t, before));
-        quantize(value, self.spec.quantum)
     }
 
     /// Whether sample `k` is taken: not under a hold, unless nothing was taken yet.
@@ -543,12 +513,6 @@ impl Channel {
     }
 
     fn output(&self, time: f64, truth: f64, seed: u64) -> f64 {
-        if !self.sampled() {
-            return match self.held {
-                Some(value) if self.faults.holding(time) => value,
-                _ => self.continuous(time, truth, false),
-            };
-        }
         let now = grid_position(time, self.spec.sample_rate).map_or(self.next_index, floor_index);
         // At a grid instant whose sample is not taken yet, it is taken from the inputs as
         // they stand (a step from here keeps exactly this value).
@@ -559,18 +523,7 @@ impl Channel {
             .unwrap_or_else(|| self.sample(now, truth, self.walk_at(now, seed), seed))
     }
 
-    fn step(&mut self, from: f64, to: f64, truth: f64, seed: u64) -> Result<(), SensorError> {
-        if !self.sampled() {
-            self.held = match self.faults.hold {
-                Some(onset) if to >= onset => Some(match self.held {
-                    Some(value) => value,
-                    None if onset > from => self.continuous(onset, truth, true),
-                    None => self.continuous(from, truth, false),
-                }),
-                _ => None,
-            };
-            return Ok(());
-        }
+    fn step(&mut self, to: f64, truth: f64, seed: u64) -> Result<(), SensorError> {
         let end = grid_position(to, self.spec.sample_rate).ok_or(SensorError::OffTheGrid {
             sensor: self.sensor,
             time: to,
@@ -657,19 +610,14 @@ impl Sensors {
     /// Changes the faults while running; each acts on every sample not yet taken whose
     /// instant is at or after its onset. The sample of the current grid instant is taken by
     /// the step that leaves it, so a hold set there with a past onset keeps the sample before
-    /// it, and a continuous sensor's hold catches its value in the next step.
+    /// it.
     ///
     /// # Errors
     /// A value that is not finite ([`SensorFaults::validate`]); the faults are then unchanged.
     pub fn set_faults(&mut self, faults: SensorFaults) -> Result<(), ParameterError> {
         faults.validate()?;
         for channel in &mut self.channels {
-            let new = faults.of(channel.sensor);
-            // A continuous sensor's held value belongs to the hold it was caught for.
-            if !channel.sampled() && new.hold != channel.faults.hold {
-                channel.held = None;
-            }
-            channel.faults = new;
+            channel.faults = faults.of(channel.sensor);
         }
         Ok(())
     }
@@ -683,7 +631,7 @@ impl Sensors {
     fn truths(truth: &TrueMotion) -> [f64; 3] {
         [
             offset(truth.heading, truth.wave_yaw),
-            truth.yaw_rate,
+            offset(truth.yaw_rate, truth.wave_yaw_rate),
             truth.rudder,
         ]
     }
@@ -715,11 +663,11 @@ impl Sensors {
                 value: h,
             });
         }
-        let (from, to) = (self.time, self.time + h);
+        let to = self.time + h;
         let values = Self::truths(truth);
         let mut channels = self.channels.clone();
         for (channel, value) in channels.iter_mut().zip(values) {
-            channel.step(from, to, value, self.config.seed)?;
+            channel.step(to, value, self.config.seed)?;
         }
         self.channels = channels;
         self.time = to;
@@ -778,6 +726,7 @@ mod tests {
             yaw_rate: heading / 3.0,
             rudder: -heading / 7.0,
             wave_yaw,
+            wave_yaw_rate: 0.0,
         }
     }
 
@@ -840,13 +789,25 @@ mod tests {
     }
 
     #[test]
-    fn the_rate_gyro_does_not_see_the_wave_yaw() {
+    fn the_rate_gyro_sees_the_wave_yaw_rate_and_the_compass_the_wave_yaw() {
         let sensors = ideal();
         let still = sensors.measure(&truth(0.3, 0.0));
-        let waves = sensors.measure(&truth(0.3, 0.05));
-        assert_eq!(still.yaw_rate, waves.yaw_rate);
+        let waves = sensors.measure(&TrueMotion {
+            wave_yaw_rate: -0.02,
+            ..truth(0.3, 0.05)
+        });
+        assert_eq!(waves.yaw_rate.to_bits(), (0.3f64 / 3.0 - 0.02).to_bits());
         assert_eq!(still.rudder, waves.rudder);
         assert_eq!(waves.heading - still.heading, (0.3f64 + 0.05) - 0.3);
+        // A calm wave yaw rate of either sign keeps the yaw rate's bits, the sign of 0 too.
+        for calm in [0.0, -0.0] {
+            let m = sensors.measure(&TrueMotion {
+                yaw_rate: -0.0,
+                wave_yaw_rate: calm,
+                ..truth(0.3, 0.0)
+            });
+            assert!(m.yaw_rate == 0.0 && m.yaw_rate.is_sign_negative());
+        }
     }
 
     #[test]

@@ -32,6 +32,7 @@ fn motion(t: f64) -> TrueMotion {
         yaw_rate: 0.002 + 0.007 * (0.7 * t).cos(),
         rudder: 0.05 * (0.13 * t).sin(),
         wave_yaw: 0.004 * (1.3 * t + 0.2).sin(),
+        wave_yaw_rate: 0.004 * 1.3 * (1.3 * t + 0.2).cos(),
     }
 }
 
@@ -92,7 +93,7 @@ fn over_an_hour_at_10_hz_the_noise_has_its_sigma_within_3_percent() {
         };
         let measured = [
             standard_deviation(&errors(|x, m| m.heading - (x.heading + x.wave_yaw))),
-            standard_deviation(&errors(|x, m| m.yaw_rate - x.yaw_rate)),
+            standard_deviation(&errors(|x, m| m.yaw_rate - (x.yaw_rate + x.wave_yaw_rate))),
             standard_deviation(&errors(|x, m| m.rudder - x.rudder)),
         ];
         for (name, (s, set)) in ["psi", "r", "delta"].iter().zip(measured.iter().zip(sigma)) {
@@ -256,19 +257,32 @@ fn error_free_sampled_sensors_give_the_inputs_sampled_bit_for_bit() {
         let sampled_at = (n / 5) as f64 * 0.1;
         let x = motion((n / 5 * 5) as f64 * 0.02);
         assert!((sampled_at - (n / 5 * 5) as f64 * 0.02).abs() < 1e-9);
-        let expected = [x.heading + x.wave_yaw, x.yaw_rate, x.rudder].map(f64::to_bits);
-        assert_eq!(bits(*m), expected, "t = {t}");
+        let expected = [
+            x.heading + x.wave_yaw,
+            x.yaw_rate + x.wave_yaw_rate,
+            x.rudder,
+        ];
+        assert_eq!(bits(*m), expected.map(f64::to_bits), "t = {t}");
     }
-    // And the continuous default is the inputs themselves, the sign of a zero included.
+    // And the default (10 Hz, no errors) gives the inputs themselves at h = 0.1 s, the sign of
+    // a zero included: a loop stepped at the controller's rate sees every sample as taken.
     let mut ideal = Sensors::new(SensorsConfig::IDEAL, SensorFaults::NONE, 0.0).unwrap();
-    let calm = TrueMotion {
-        heading: -0.0,
-        yaw_rate: -0.0,
-        rudder: -0.0,
-        wave_yaw: 0.0,
-    };
-    ideal.step(&calm, 0.1).unwrap();
-    assert_eq!(bits(ideal.measure(&calm)), [(-0.0f64).to_bits(); 3]);
+    for n in 1..=100 {
+        let x = TrueMotion {
+            heading: if n % 2 == 0 {
+                -0.0
+            } else {
+                motion(f64::from(n)).heading
+            },
+            yaw_rate: -0.0,
+            rudder: motion(0.1 * f64::from(n)).rudder,
+            wave_yaw: 0.0,
+            wave_yaw_rate: -0.0,
+        };
+        ideal.step(&x, 0.1).unwrap();
+        let expected = [x.heading, x.yaw_rate, x.rudder].map(f64::to_bits);
+        assert_eq!(bits(ideal.measure(&x)), expected, "step {n}");
+    }
 }
 
 /// The error-free 10 Hz sensors with `faults`, sampled on their grid for `duration` s with
@@ -371,7 +385,7 @@ fn the_drift_fault_and_the_bias_step_start_at_their_onsets_to_the_sample() {
 
 #[test]
 fn a_hold_from_the_start_keeps_the_first_sample() {
-    for rate in [0.0, 10.0] {
+    for rate in [2.0, 10.0] {
         let spec = SensorSpec {
             sample_rate: rate,
             ..SensorSpec::IDEAL
@@ -393,45 +407,6 @@ fn a_hold_from_the_start_keeps_the_first_sample() {
                 "rate {rate}, t = {t}"
             );
         }
-    }
-}
-
-#[test]
-fn continuous_faults_act_at_their_onset_within_a_step() {
-    // Not sampled: the stuck indicator keeps its reading just before the onset, which is the
-    // reading of the inputs held over the step that contains the onset.
-    let faults = SensorFaults {
-        rudder: ChannelFaults {
-            hold: Some(10.05),
-            ..ChannelFaults::NONE
-        },
-        heading: ChannelFaults {
-            ramp_rate: 0.001,
-            ramp_onset: 5.0,
-            ..ChannelFaults::NONE
-        },
-        ..SensorFaults::NONE
-    };
-    let mut sensors = Sensors::new(SensorsConfig::IDEAL, faults, 0.0).unwrap();
-    let rows = run(&mut sensors, 0.1, 20.0);
-    let stuck = motion(100.0 * 0.1).rudder; // the inputs of the step [10.0, 10.1)
-    for (n, (t, m)) in rows.iter().enumerate() {
-        let x = motion(*t);
-        if n <= 100 {
-            assert_eq!(m.rudder, x.rudder, "t = {t}");
-        } else {
-            assert_eq!(m.rudder, stuck, "t = {t}");
-        }
-        // The sensors' clock is the sum of the steps, a few ulps off n h.
-        let ramp = if *t >= 5.0 - 1e-9 {
-            0.001 * (t - 5.0)
-        } else {
-            0.0
-        };
-        assert!(
-            (m.heading - (x.heading + x.wave_yaw + ramp)).abs() < 1e-15,
-            "t = {t}"
-        );
     }
 }
 
@@ -513,7 +488,15 @@ fn bad_parameters_are_refused_with_their_names_and_reasons() {
                 ..SensorSpec::IDEAL
             },
             "rudder_sample_rate",
-            ">= 0",
+            "> 0",
+        ),
+        (
+            SensorSpec {
+                sample_rate: 0.0,
+                ..SensorSpec::IDEAL
+            },
+            "rudder_sample_rate",
+            "> 0",
         ),
         (
             SensorSpec {
@@ -555,22 +538,6 @@ fn bad_parameters_are_refused_with_their_names_and_reasons() {
             "rudder_noise_sigma",
             "finite",
         ),
-        (
-            SensorSpec {
-                noise_sigma: 1e-3,
-                ..SensorSpec::IDEAL
-            },
-            "rudder_noise_sigma",
-            "sample rate > 0",
-        ),
-        (
-            SensorSpec {
-                drift_sigma: 1e-3,
-                ..SensorSpec::IDEAL
-            },
-            "rudder_drift_sigma",
-            "sample rate > 0",
-        ),
     ];
     for (spec, name, reason) in cases {
         let error = refused(with(spec));
@@ -598,7 +565,4 @@ fn bad_parameters_are_refused_with_their_names_and_reasons() {
             "{error}"
         );
     }
-    // The continuous default runs at any time.
-    let mut ideal = Sensors::new(SensorsConfig::IDEAL, SensorFaults::NONE, 1e300).unwrap();
-    ideal.step(&motion(0.0), 1.0).unwrap();
 }

@@ -5,7 +5,8 @@
 //! source of truth, and the value references below are generated from it):
 //! - inputs `psi` (rad, heading, clockwise from north), `U` (m/s, total speed through the
 //!   water), `v` (m/s, sway through the water, + to starboard), from the Mariner's outputs;
-//! - outputs `psi_wave` (rad, first-order wave yaw, added to the measured heading), `zeta` (m,
+//! - outputs `psi_wave` (rad, first-order wave yaw, added to the measured heading), `r_wave`
+//!   (rad/s, its rate, added to the measured yaw rate), `zeta` (m,
 //!   wave elevation at the ship), `X_ext`, `Y_ext` (N, body frame, x forward, y starboard) and
 //!   `N_ext` (N m, + turns to starboard): wave drift plus wind; `current_u`, `current_v`
 //!   (m/s, the current's velocity in the body frame); and their parts `X_wind` ... `N_drift`,
@@ -16,7 +17,7 @@
 //!   `current_direction`, which may change at any communication point.
 //!
 //! The surge through the water is `sqrt(U² - v²)`; the ship's velocity over ground, which
-//! the relative wind takes, is that plus the current. `psi_wave` and `zeta` depend on the
+//! the relative wind takes, is that plus the current. `psi_wave`, `r_wave` and `zeta` depend on the
 //! inputs only through the past (the phase integral); the loads and the current depend on the
 //! inputs at once (direct feedthrough, as the ModelStructure declares). The outputs do not
 //! depend on the communication step (see the crate `sea-state`).
@@ -132,6 +133,7 @@ impl Fmu for SeaStateFmu {
             vr::U => self.motion.speed,
             vr::v => self.motion.sway,
             vr::psi_wave => self.current_sea()?.waves().yaw,
+            vr::r_wave => self.current_sea()?.waves().yaw_rate,
             vr::zeta => self.current_sea()?.waves().elevation,
             vr::gust_speed => self.current_sea()?.gust_speed(),
             vr::X_ext => self.current_loads()?.x(),

@@ -5,26 +5,27 @@
 //! Interface (SI units; the model description in `model-descriptions/Sensors.xml` is the
 //! source of truth, and the value references below are generated from it):
 //! - inputs `psi` (rad, true heading, continuous), `r` (rad/s, true yaw rate), `delta` (rad,
-//!   true rudder angle) and `psi_wave` (rad, first-order wave-induced yaw);
-//! - outputs `psi_m` (from `psi + psi_wave`), `r_m` (from `r`) and `delta_m` (from `delta`);
-//! - fixed parameters per sensor (prefix `psi_`, `r_`, `delta_`): `fs` (sample rate, Hz, 0 =
-//!   continuous), `quantum`, `sigma` (white noise), `bias`, `rw_sigma` (random walk per
+//!   true rudder angle), `psi_wave` (rad, first-order wave-induced yaw) and `r_wave` (rad/s,
+//!   its rate);
+//! - outputs `psi_m` (from `psi + psi_wave`), `r_m` (from `r + r_wave`) and `delta_m` (from
+//!   `delta`);
+//! - fixed parameters per sensor (prefix `psi_`, `r_`, `delta_`): `fs` (sample rate, Hz, > 0,
+//!   10 by default), `quantum`, `sigma` (white noise), `bias`, `rw_sigma` (random walk per
 //!   sqrt(s)); the Integer `seed`;
 //! - tunable faults with onset times: `psi_freeze`/`psi_freeze_t`,
 //!   `psi_drift_fault`/`psi_drift_fault_t` (rad/s), `delta_stuck`/`delta_stuck_t`,
 //!   `delta_bias_step`/`delta_bias_step_t` (rad).
 //!
-//! The equations are the `sensors` crate's. With the defaults (nothing sampled, every error
-//! zero, no fault) the outputs are the inputs at once, bit for bit, the sign of a zero
-//! included ([`sensors::offset`]), as in the FMU's first, ideal form. A sampled sensor
+//! The equations are the `sensors` crate's. With the defaults (10 Hz, every error zero, no
+//! fault) the outputs are the inputs sampled and held, bit for bit, the sign of a zero
+//! included ([`sensors::offset`]): a loop stepped at 0.1 s sees exactly its inputs. A sensor
 //! answers, at a grid instant `t_k = k / fs`, the sample of the inputs just set, and holds it
 //! until the next grid instant; its noise is drawn for `(seed, sensor, k)`, so communication
 //! steps of 0.1 s and 0.02 s give the same samples.
 //!
 //! Sign conventions: every measurement has the sign of the quantity it measures and every
 //! error adds with its own sign; the heading is clockwise from north and never wrapped; a
-//! positive rudder angle gives a positive yaw rate. `r_m` does not include the wave-induced
-//! yaw rate, because its derivative is not an input (see the `sensors` crate).
+//! positive rudder angle gives a positive yaw rate. `r_wave` has the sign of `r`.
 
 use fmi2_export::{Events, Experiment, Fmu, InstantiationContext, ModelError, StepOutcome};
 use sensors::{
@@ -203,6 +204,7 @@ impl Fmu for SensorsFmu {
             vr::r => self.truth.yaw_rate,
             vr::delta => self.truth.rudder,
             vr::psi_wave => self.truth.wave_yaw,
+            vr::r_wave => self.truth.wave_yaw_rate,
             vr::psi_m => measured()?.heading,
             vr::r_m => measured()?.yaw_rate,
             vr::delta_m => measured()?.rudder,
@@ -227,6 +229,7 @@ impl Fmu for SensorsFmu {
             vr::r => self.truth.yaw_rate = value,
             vr::delta => self.truth.rudder = value,
             vr::psi_wave => self.truth.wave_yaw = value,
+            vr::r_wave => self.truth.wave_yaw_rate = value,
             vr::psi_bias
             | vr::r_bias
             | vr::delta_bias

@@ -277,7 +277,9 @@ fn bad_parameters_are_fmi_errors_with_messages() {
     for (vr, value, says) in [
         (vr::psi_sigma, -0.001, "below its min 0"),
         (vr::r_rw_sigma, -1e-6, "below its min 0"),
-        (vr::delta_fs, -10.0, "below its min 0"),
+        (vr::delta_fs, -10.0, "below its min 0.001"),
+        (vr::r_fs, 0.0, "below its min 0.001"),
+        (vr::psi_fs, -0.0, "below its min 0.001"),
         (vr::psi_fs, 5000.0, "above its max 1000"),
         (vr::delta_quantum, -0.1, "below its min 0"),
         (vr::psi_fs, f64::NAN, "not finite"),
@@ -292,22 +294,6 @@ fn bad_parameters_are_fmi_errors_with_messages() {
         FMU.instantiate("seed").set_integer(&[vr::seed], &[-1]),
         ERROR
     );
-    // Refused by the model as a whole: noise without a sample rate.
-    for (vr, name) in [
-        (vr::psi_sigma, "psi_sigma"),
-        (vr::delta_rw_sigma, "delta_rw_sigma"),
-    ] {
-        let i = FMU.instantiate("no-grid");
-        assert_eq!(i.set_real(&[vr], &[0.001]), OK);
-        assert_eq!(i.setup(0.0, None), OK);
-        assert_eq!(i.enter_init(), OK);
-        assert_eq!(i.exit_init(), ERROR);
-        let message = i.last_error();
-        assert!(
-            message.contains(&format!("parameter {name}")) && message.contains("sample rate > 0"),
-            "{message}"
-        );
-    }
     // A start time beyond the sample grid.
     let i = FMU.instantiate("far");
     assert_eq!(i.set_real(&[vr::r_fs], &[100.0]), OK);

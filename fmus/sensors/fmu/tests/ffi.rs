@@ -116,6 +116,20 @@ fn calm_water_keeps_the_heading_bit_for_bit_including_a_negative_zero() {
     // A plain sum would have given +0 here; a non-zero wave yaw gives the IEEE sum.
     set_inputs(&i, 0.25, 0.0, 0.0, -0.25);
     assert_eq!(i.real(vr::psi_m).to_bits(), 0.0f64.to_bits());
+    // The rate gyro: a calm wave yaw rate of either sign keeps r's bits, a non-zero one adds.
+    for calm in [0.0, -0.0] {
+        set_inputs(&i, 0.25, -0.0, 0.0, 0.0);
+        assert_eq!(i.set_real(&[vr::r_wave], &[calm]), OK);
+        assert_eq!(i.real(vr::r_m).to_bits(), (-0.0f64).to_bits());
+    }
+    set_inputs(&i, 0.25, 0.003, 0.0, 0.0);
+    assert_eq!(i.set_real(&[vr::r_wave], &[-0.0071]), OK);
+    assert_eq!(i.real(vr::r_m).to_bits(), (0.003f64 + -0.0071).to_bits());
+    assert_eq!(
+        i.real(vr::psi_m),
+        0.25,
+        "the compass does not see the yaw rate"
+    );
 }
 
 #[test]
@@ -190,7 +204,7 @@ fn an_fmu_state_restores_the_inputs_bit_for_bit() {
 
 #[test]
 fn unknown_value_references_and_outputs_are_refused_with_a_reason() {
-    for unknown in [4, 9, 13, 19, 23, 987_654] {
+    for unknown in [5, 9, 13, 19, 23, 987_654] {
         let i = ready("unknown-get");
         assert_eq!(i.get_real(&[unknown]), Err(ERROR));
         assert!(
