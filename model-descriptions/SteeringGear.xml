@@ -103,10 +103,16 @@
     <!-- 16 --><ScalarVariable name="t2" valueReference="23" causality="parameter" variability="tunable" description="Onset time of the K2 fault">
       <Real declaredType="Time" start="0"/>
     </ScalarVariable>
-    <!-- 17 --><ScalarVariable name="delta_t_start" valueReference="30" causality="parameter" variability="fixed" description="Telemotor position at the start time">
+    <!-- 17 --><ScalarVariable name="rudder_offset" valueReference="24" causality="parameter" variability="tunable" description="Rudder offset fault (a tiller slipped on the rudder stock; not in the paper): for t &gt;= t_offset the rudder, and so delta, stands rudder_offset from where the gear puts it; the gear's loops do not see it (0 = healthy)">
       <Real declaredType="Angle" start="0"/>
     </ScalarVariable>
-    <!-- 18 --><ScalarVariable name="delta_start" valueReference="31" causality="parameter" variability="fixed" description="Rudder angle at the start time">
+    <!-- 18 --><ScalarVariable name="t_offset" valueReference="25" causality="parameter" variability="tunable" description="Onset time of the rudder offset fault">
+      <Real declaredType="Time" start="0"/>
+    </ScalarVariable>
+    <!-- 19 --><ScalarVariable name="delta_t_start" valueReference="30" causality="parameter" variability="fixed" description="Telemotor position at the start time">
+      <Real declaredType="Angle" start="0"/>
+    </ScalarVariable>
+    <!-- 20 --><ScalarVariable name="delta_start" valueReference="31" causality="parameter" variability="fixed" description="Rudder angle at the start time">
       <Real declaredType="Angle" start="0"/>
     </ScalarVariable>
   </ModelVariables>

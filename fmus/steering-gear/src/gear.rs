@@ -3,7 +3,7 @@
 use model_params::finite;
 use serde::{Deserialize, Serialize};
 
-use crate::params::{Faults, ParamError, SteeringGearParams};
+use crate::params::{Faults, ParamError, RudderOffset, SteeringGearParams};
 
 /// Upper bound on events handled inside one step. The structure of the dynamics allows at most
 /// about a dozen (one relay switch-off, two fault instants, two band crossings per constant-gain
@@ -29,6 +29,9 @@ pub struct SteeringGear {
     relay: i8,
     /// The last command, already saturated to the hard-over limit.
     command: f64,
+    /// A slipped tiller: outside the gear's loops, on its output only.
+    #[serde(default)]
+    rudder_offset: RudderOffset,
 }
 
 /// Where the rudder servo is relative to its proportional band.
@@ -184,6 +187,7 @@ impl SteeringGear {
             lag: telemotor0 - rudder0,
             relay: 0,
             command: telemotor0.clamp(-params.hard_over, params.hard_over),
+            rudder_offset: RudderOffset::NONE,
         })
     }
 
@@ -317,10 +321,32 @@ impl SteeringGear {
         Ok(())
     }
 
-    /// Rudder angle `delta`, rad.
+    /// Rudder angle `delta`, rad: where the gear puts the rudder, plus a rudder offset fault
+    /// once it is active (a zero offset adds nothing, not even to the sign of a zero).
     #[must_use]
     pub fn rudder_angle(&self) -> f64 {
-        self.telemotor - self.lag
+        let gear = self.telemotor - self.lag;
+        match self.rudder_offset.at(self.time) {
+            0.0 => gear,
+            offset => gear + offset,
+        }
+    }
+
+    /// The rudder offset fault.
+    #[must_use]
+    pub fn rudder_offset(&self) -> &RudderOffset {
+        &self.rudder_offset
+    }
+
+    /// Replaces the rudder offset fault; allowed at any time. It acts on the rudder angle from
+    /// its onset on, at the communication points (it has no dynamics of its own).
+    ///
+    /// # Errors
+    /// A non-finite field; the old offset is kept.
+    pub fn set_rudder_offset(&mut self, offset: RudderOffset) -> Result<(), ParamError> {
+        offset.validate()?;
+        self.rudder_offset = offset;
+        Ok(())
     }
 
     /// Telemotor position `delta_t`, rad.

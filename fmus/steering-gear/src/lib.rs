@@ -24,7 +24,15 @@
 //!                     d(delta)/dt = K2_eff * sat(e2, -PB, +PB)        K2 = N / PB = 5/7 1/s
 //!
 //! faults:             K_i_eff = f_i * K_i for t >= t_i, K_i otherwise
+//!
+//! output:             delta_out = delta + offset for t >= t_offset, delta otherwise
 //! ```
+//!
+//! The rudder offset fault ([`RudderOffset`], not in the paper) is a tiller slipped on the
+//! rudder stock: the gear's loops, whose feedback is on the tiller, do not see it, while the
+//! rudder and the rudder angle indicator on the stock do. To the paper's residual it looks
+//! exactly like a bias of the rudder angle sensor of the same size, which is why it is here: the
+//! B7-1 experiment sets the two side by side.
 //!
 //! The rate limiter of the rudder servo is modelled as the proportional band *in front of* the
 //! gain `K2`, i.e. `K2 * sat(e2, PB)` rather than `sat(K2 * e2, N)`. Both are the same for a
@@ -77,7 +85,7 @@ mod params;
 
 pub use gear::SteeringGear;
 pub use model_params::ParameterError;
-pub use params::{Faults, ParamError, RelayConvention, SteeringGearParams};
+pub use params::{Faults, ParamError, RelayConvention, RudderOffset, SteeringGearParams};
 
 /// Converts an angle given in degrees to radians: `deg(35.0)` reads "35 degrees".
 ///

@@ -172,6 +172,48 @@ impl Faults {
     }
 }
 
+/// A rudder offset fault: the tiller has slipped on the rudder stock, so from `onset` on the
+/// rudder stands `size` from where the gear puts it. The gear's own feedback is on the tiller
+/// and does not see it; the rudder angle indicator, on the stock, does. To the paper's residual
+/// it looks exactly like a rudder sensor bias of the same size: that is what it is for.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RudderOffset {
+    /// The offset, rad; 0: healthy.
+    pub size: f64,
+    /// Its onset time, s.
+    pub onset: f64,
+}
+
+impl Default for RudderOffset {
+    fn default() -> Self {
+        Self::NONE
+    }
+}
+
+impl RudderOffset {
+    /// No offset.
+    pub const NONE: Self = Self {
+        size: 0.0,
+        onset: 0.0,
+    };
+
+    /// Checks both finite.
+    ///
+    /// # Errors
+    /// The first offending field, see [`ParamError`].
+    pub fn validate(&self) -> Result<(), ParamError> {
+        finite("rudder_offset", self.size)?;
+        finite("t_offset", self.onset)?;
+        Ok(())
+    }
+
+    /// The offset at time `t`: `size` from `onset` on, inclusive, else 0.
+    #[must_use]
+    pub fn at(&self, t: f64) -> f64 {
+        if t >= self.onset { self.size } else { 0.0 }
+    }
+}
+
 /// An invalid parameter, fault or start value. Each variant names the offending field.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ParamError {

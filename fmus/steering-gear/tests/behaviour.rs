@@ -668,3 +668,55 @@ fn degenerate_inputs_are_harmless() {
     held.step(deg(10.0), 2.0);
     assert_eq!(gear, held);
 }
+
+#[test]
+fn a_rudder_offset_moves_the_rudder_from_its_onset_and_not_the_gear() {
+    use steering_gear::RudderOffset;
+    let run = |offset: RudderOffset| {
+        let mut gear =
+            SteeringGear::new(SteeringGearParams::default(), Faults::NONE, 0.0, 0.0, 0.0).unwrap();
+        gear.set_rudder_offset(offset).unwrap();
+        (0..600)
+            .map(|n| {
+                let command = deg(10.0) * (0.05 * f64::from(n)).sin();
+                gear.step(command, 0.1);
+                (gear.time(), gear.rudder_angle(), gear.telemotor_position())
+            })
+            .collect::<Vec<_>>()
+    };
+    let healthy = run(RudderOffset::NONE);
+    let slipped = run(RudderOffset {
+        size: deg(3.0),
+        onset: 20.0,
+    });
+    for ((t, rudder, telemotor), (_, rudder_slipped, telemotor_slipped)) in
+        healthy.iter().zip(&slipped)
+    {
+        // The loops do not see it: the telemotor is the same bit for bit.
+        assert_eq!(telemotor.to_bits(), telemotor_slipped.to_bits(), "t = {t}");
+        if *t < 20.0 - 1e-9 {
+            assert_eq!(rudder.to_bits(), rudder_slipped.to_bits(), "t = {t}");
+        } else {
+            assert_eq!(*rudder_slipped, rudder + deg(3.0), "t = {t}");
+        }
+    }
+    // A zero offset of either sign is no fault: the same rudder, bit for bit.
+    for zero in [0.0, -0.0] {
+        let unchanged = run(RudderOffset {
+            size: zero,
+            onset: 0.0,
+        });
+        assert_eq!(unchanged, healthy);
+    }
+    let mut gear =
+        SteeringGear::new(SteeringGearParams::default(), Faults::NONE, 0.0, 0.0, 0.0).unwrap();
+    // Non-finite values are refused by name and change nothing.
+    let error = gear
+        .set_rudder_offset(RudderOffset {
+            size: f64::NAN,
+            onset: 0.0,
+        })
+        .unwrap_err();
+    assert!(error.to_string().contains("rudder_offset"), "{error}");
+    assert_eq!(gear.rudder_offset(), &RudderOffset::NONE);
+}

@@ -7,7 +7,9 @@
 //! - outputs `delta` (rad, actual rudder angle), `delta_t` (rad, telemotor position),
 //!   `delta_rate` (rad/s), `relay_state` (-1, 0, +1);
 //! - fixed parameters `DB`, `H`, `K1`, `PB`, `N`, `hard_over`, `relay_convention`,
-//!   `delta_t_start`, `delta_start`; tunable fault parameters `f1`, `t1`, `f2`, `t2`.
+//!   `delta_t_start`, `delta_start`; tunable fault parameters `f1`, `t1`, `f2`, `t2` and the
+//!   rudder offset fault `rudder_offset`, `t_offset` (a tiller slipped on the stock: the rudder,
+//!   and so `delta`, stands `rudder_offset` from where the gear puts it; not in the paper).
 //!
 //! Sign convention: a positive command gives a positive rudder angle, which turns the Mariner
 //! to starboard (positive yaw rate). The gear is integrated exactly between events, so its
@@ -15,7 +17,7 @@
 
 use fmi2_export::{Events, Experiment, Fmu, InstantiationContext, ModelError, StepOutcome};
 use serde::{Deserialize, Serialize};
-use steering_gear::{Faults, RelayConvention, SteeringGear, SteeringGearParams};
+use steering_gear::{Faults, RelayConvention, RudderOffset, SteeringGear, SteeringGearParams};
 
 include!(concat!(env!("OUT_DIR"), "/model_description.rs"));
 
@@ -24,6 +26,8 @@ include!(concat!(env!("OUT_DIR"), "/model_description.rs"));
 pub struct SteeringGearFmu {
     params: SteeringGearParams,
     faults: Faults,
+    #[serde(default)]
+    rudder_offset: RudderOffset,
     telemotor_start: f64,
     rudder_start: f64,
     command: f64,
@@ -37,14 +41,17 @@ fn model_error(error: steering_gear::ParamError) -> ModelError {
 
 impl SteeringGearFmu {
     fn build_gear(&self, start_time: f64) -> Result<SteeringGear, ModelError> {
-        SteeringGear::new(
+        let mut gear = SteeringGear::new(
             self.params,
             self.faults,
             start_time,
             self.telemotor_start,
             self.rudder_start,
         )
-        .map_err(model_error)
+        .map_err(model_error)?;
+        gear.set_rudder_offset(self.rudder_offset)
+            .map_err(model_error)?;
+        Ok(gear)
     }
 
     /// Before initialisation ends the outputs follow the start values.
@@ -65,6 +72,7 @@ impl Fmu for SteeringGearFmu {
         Ok(SteeringGearFmu {
             params: SteeringGearParams::default(),
             faults: Faults::default(),
+            rudder_offset: RudderOffset::NONE,
             telemotor_start: 0.0,
             rudder_start: 0.0,
             command: 0.0,
@@ -89,6 +97,8 @@ impl Fmu for SteeringGearFmu {
             vr::t1 => self.faults.t1,
             vr::f2 => self.faults.f2,
             vr::t2 => self.faults.t2,
+            vr::rudder_offset => self.rudder_offset.size,
+            vr::t_offset => self.rudder_offset.onset,
             vr::delta_t_start => self.telemotor_start,
             vr::delta_start => self.rudder_start,
             _ => return Err(ModelError::new(format!("no Real variable {vr}"))),
@@ -118,6 +128,19 @@ impl Fmu for SteeringGearFmu {
                     gear.set_faults(faults).map_err(model_error)?;
                 }
                 self.faults = faults;
+            }
+            vr::rudder_offset | vr::t_offset => {
+                let mut offset = self.rudder_offset;
+                if vr == vr::rudder_offset {
+                    offset.size = value;
+                } else {
+                    offset.onset = value;
+                }
+                offset.validate().map_err(model_error)?;
+                if let Some(gear) = &mut self.gear {
+                    gear.set_rudder_offset(offset).map_err(model_error)?;
+                }
+                self.rudder_offset = offset;
             }
             vr::delta_t_start => self.telemotor_start = value,
             vr::delta_start => self.rudder_start = value,
@@ -194,6 +217,15 @@ impl Fmu for SteeringGearFmu {
                     format!(
                         "t = {}: K2 fault, rudder-loop gain x {}",
                         faults.t2, faults.f2
+                    )
+                });
+            }
+            let offset = self.rudder_offset;
+            if offset.size != 0.0 && time < offset.onset && offset.onset <= end {
+                events.report(|| {
+                    format!(
+                        "t = {}: rudder offset fault, the rudder stands {} rad off the gear",
+                        offset.onset, offset.size
                     )
                 });
             }

@@ -87,3 +87,50 @@ fn fault_parameters_are_tunable_during_the_run() {
 }
 
 fmi2_harness::fuzz_tests!(subject(), 100_000, 3);
+
+#[test]
+fn a_rudder_offset_set_while_stepping_moves_delta_from_its_onset_only() {
+    let offset = 3f64.to_radians();
+    let run = |faulted: bool| {
+        let i = FMU.instantiate("offset");
+        i.initialize(0.0, None);
+        let mut rows = Vec::new();
+        for n in 0..400 {
+            let t = f64::from(n) * 0.1;
+            if faulted && n == 50 {
+                // Set while stepping, onset in the future, as a scenario does it.
+                assert_eq!(
+                    i.set_real(&[vr::rudder_offset, vr::t_offset], &[offset, 20.0]),
+                    OK,
+                    "{}",
+                    i.last_error()
+                );
+            }
+            assert_eq!(i.set_real(&[vr::delta_c], &[command(t)]), OK);
+            assert_eq!(i.do_step(t, 0.1), OK, "{}", i.last_error());
+            rows.push((t + 0.1, i.real(vr::delta), i.real(vr::delta_t)));
+        }
+        rows
+    };
+    let (healthy, slipped) = (run(false), run(true));
+    for ((t, delta, telemotor), (_, delta_slipped, telemotor_slipped)) in
+        healthy.iter().zip(&slipped)
+    {
+        assert_eq!(telemotor.to_bits(), telemotor_slipped.to_bits(), "t = {t}");
+        if *t < 20.0 - 1e-9 {
+            assert_eq!(delta.to_bits(), delta_slipped.to_bits(), "t = {t}");
+        } else {
+            assert_eq!(*delta_slipped, delta + offset, "t = {t}");
+        }
+    }
+    let i = FMU.instantiate("bad offset");
+    assert_eq!(
+        i.set_real(&[vr::rudder_offset], &[f64::NAN]),
+        fmi2_harness::ERROR
+    );
+    assert!(
+        i.last_error().contains("rudder_offset"),
+        "{}",
+        i.last_error()
+    );
+}
