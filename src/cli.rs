@@ -73,6 +73,8 @@ pub enum ExperimentSet {
     Calm,
     /// Course keeping and a course change at sea.
     Sea,
+    /// The sensor experiments B7-1 to B7-4: sensor faults, and the wave filter at sea.
+    B7,
 }
 
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]

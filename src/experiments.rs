@@ -10,6 +10,7 @@ use cosim::timeseries::{ResultsError, TimeSeries};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+pub mod b7;
 pub mod sea;
 
 /// One experiment of the paper.
@@ -318,9 +319,20 @@ pub struct SeaReportRow<'a> {
     pub seconds: f64,
 }
 
+/// One B7 run of the report.
+pub struct B7ReportRow<'a> {
+    pub run: &'a b7::B7Run,
+    pub metrics: &'a b7::B7Metrics,
+    pub seconds: f64,
+}
+
 /// An HTML page with the plots of all runs and the metrics tables of the closed-loop ones and
 /// of those at sea, rendered from the metrics themselves.
-pub fn report_html(runs: &[(&PaperExperiment, &Outcome)], sea_runs: &[SeaReportRow<'_>]) -> String {
+pub fn report_html(
+    runs: &[(&PaperExperiment, &Outcome)],
+    sea_runs: &[SeaReportRow<'_>],
+    b7_runs: &[B7ReportRow<'_>],
+) -> String {
     let mut html = String::from(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>Reconfigurable ship steering: the paper's experiments</title>\n<style>body{font-family:sans-serif;max-width:70em;margin:2em auto;color:#222}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:.25em .6em}img{max-width:100%}</style></head><body>\n<h1>Reconfigurable control system for ship course-changing/keeping: the experiments</h1>\n<p>Omerdic, Roberts and Vukic (IFAC 2002), reproduced with the SteeringGear, Mariner and RcsController FMUs coupled by the ship-cosim master (Gauss-Seidel, h = 0.1 s).</p>\n<h2>Metrics</h2>\n<table>\n",
     );
@@ -374,6 +386,35 @@ pub fn report_html(runs: &[(&PaperExperiment, &Outcome)], sea_runs: &[SeaReportR
                 escape_html(&sea_run.run.title()),
                 sea_run.seconds,
                 escape_html(&sea_run.run.title()),
+            );
+        }
+    }
+    if !b7_runs.is_empty() {
+        html.push_str("<h2>Sensors: B7-1 to B7-4</h2>\n<p>B7-1: a rudder sensor bias step of +3 deg at t = 100 s beside a rudder offset of +3 deg (a tiller slipped on the stock), in calm water; B7-2: the gyrocompass frozen at t = 100 s during a 30 deg course change ordered at t = 80 s. Late: the last 200 s of the 600 s run; rudder shift: late mean rudder minus its mean over the 200 s before the onset. Plain C1: the paper's law with the kit's leak, gear-lag and rate guards off.</p>\n<table>\n");
+        let header: Vec<String> = b7::FAULT_COLUMNS.iter().map(|c| c.to_string()).collect();
+        row(&mut html, "th", &header);
+        for b7_run in b7_runs {
+            if let b7::B7Metrics::Calm(m) = b7_run.metrics {
+                row(&mut html, "td", &b7::fault_cells(b7_run.run, m));
+            }
+        }
+        html.push_str("</table>\n<p><img src=\"b7/cannot-tell-apart.png\" alt=\"the rudder sensor bias and the rudder offset side by side\"></p>\n<p>B7-3 and B7-4: sea state 5 (experiments/sea-ss5), 1800 s; the wave filter off, the passive observer or the Kalman filter.</p>\n<table>\n");
+        let header: Vec<String> = b7::SEA_COLUMNS.iter().map(|c| c.to_string()).collect();
+        row(&mut html, "th", &header);
+        for b7_run in b7_runs {
+            if let b7::B7Metrics::Sea(m) = b7_run.metrics {
+                row(&mut html, "td", &b7::sea_cells(b7_run.run, m));
+            }
+        }
+        html.push_str("</table>\n");
+        for b7_run in b7_runs {
+            let id = b7_run.run.id;
+            let _ = write!(
+                html,
+                "<h3>{id}</h3>\n<p>{} &middot; run in {:.2} s &middot; <a href=\"b7/{id}.csv\">b7/{id}.csv</a></p>\n<img src=\"b7/{id}.png\" alt=\"{}\">\n",
+                escape_html(&b7_run.run.title()),
+                b7_run.seconds,
+                escape_html(&b7_run.run.title()),
             );
         }
     }

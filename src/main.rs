@@ -278,15 +278,21 @@ fn experiments(
     use ship_cosim::cli::ExperimentSet;
     use ship_cosim::experiments::{self as ex, Outcome};
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-    let calm = if only == ExperimentSet::Sea {
-        Vec::new()
-    } else {
+    let wanted = |set: ExperimentSet| only == ExperimentSet::All || only == set;
+    let calm = if wanted(ExperimentSet::Calm) {
         calm_experiments(dir, out, step)?
-    };
-    let sea = if only == ExperimentSet::Calm {
-        Vec::new()
     } else {
+        Vec::new()
+    };
+    let sea = if wanted(ExperimentSet::Sea) {
         sea_experiments(dir, out, step)?
+    } else {
+        Vec::new()
+    };
+    let b7 = if wanted(ExperimentSet::B7) {
+        b7_experiments(dir, out, step)?
+    } else {
+        Vec::new()
     };
     let mut written = Vec::new();
     if !calm.is_empty() {
@@ -306,6 +312,13 @@ fn experiments(
         out!("\n{table}");
         written.push("sea-metrics.md");
     }
+    if !b7.is_empty() {
+        let rows: Vec<_> = b7.iter().map(|(run, _, m)| (*run, m)).collect();
+        let tables = ex::b7::b7_tables(&rows);
+        std::fs::write(out.join("b7-metrics.md"), &tables)?;
+        out!("\n{tables}");
+        written.push("b7-metrics.md");
+    }
     let runs: Vec<(&ex::PaperExperiment, &Outcome)> = calm.iter().map(|(e, o)| (*e, o)).collect();
     let sea_runs: Vec<ex::SeaReportRow<'_>> = sea
         .iter()
@@ -315,7 +328,18 @@ fn experiments(
             seconds: *seconds,
         })
         .collect();
-    std::fs::write(out.join("report.html"), ex::report_html(&runs, &sea_runs))?;
+    let b7_runs: Vec<ex::B7ReportRow<'_>> = b7
+        .iter()
+        .map(|(run, seconds, metrics)| ex::B7ReportRow {
+            run,
+            metrics,
+            seconds: *seconds,
+        })
+        .collect();
+    std::fs::write(
+        out.join("report.html"),
+        ex::report_html(&runs, &sea_runs, &b7_runs),
+    )?;
     outln!(
         "wrote the CSVs, plots (PNG, SVG), {} and report.html to {}",
         written.join(", "),
@@ -428,6 +452,53 @@ fn sea_experiments(
         sea::draw_sea(&run, &series, &folder)?;
         let metrics = sea::sea_metrics(&series).with_context(|| format!("experiment {id}"))?;
         outcomes.push((run, seconds, metrics));
+    }
+    Ok(outcomes)
+}
+
+/// The sensor experiments B7-1 to B7-4, into `out/b7/`, with the figure of the bias beside
+/// its actuator twin.
+fn b7_experiments(
+    dir: &std::path::Path,
+    out: &std::path::Path,
+    step: f64,
+) -> Result<
+    Vec<(
+        &'static ship_cosim::experiments::b7::B7Run,
+        f64,
+        ship_cosim::experiments::b7::B7Metrics,
+    )>,
+> {
+    use ship_cosim::experiments::b7::{self, B7_RUNS, CANNOT_TELL_APART};
+    let folder = out.join("b7");
+    std::fs::create_dir_all(&folder)
+        .with_context(|| format!("cannot create {}", folder.display()))?;
+    let mut outcomes = Vec::new();
+    let mut pair = Vec::new();
+    for run in &B7_RUNS {
+        let (series, seconds) = run_experiment(
+            run.id,
+            &run.system_path(dir),
+            &run.scenario_path(dir),
+            step,
+            &run.variables(),
+            &folder.join(format!("{}.csv", run.id)),
+        )?;
+        b7::draw_b7(run, &series, &folder)?;
+        let metrics =
+            b7::b7_metrics(run, &series).with_context(|| format!("experiment {}", run.id))?;
+        if CANNOT_TELL_APART.contains(&run.id) {
+            pair.push((run, series));
+        }
+        outcomes.push((run, seconds, metrics));
+    }
+    if let [bias, offset] = pair.as_slice() {
+        b7::draw_cannot_tell_apart(
+            (bias.0, &bias.1),
+            (offset.0, &offset.1),
+            &folder,
+            "cannot-tell-apart",
+        )?;
     }
     Ok(outcomes)
 }

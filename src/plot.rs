@@ -81,6 +81,41 @@ pub fn stacked(
     )
 }
 
+/// A column of [`side_by_side`] panels under its own title.
+pub struct Column<'a> {
+    pub title: &'a str,
+    pub panels: Vec<Panel<'a>>,
+}
+
+/// Columns of stacked panels side by side, all against the same x axis (`x_label`). The
+/// panels of a row share their y range, so that the columns compare at a glance; every column
+/// must have the same number of panels.
+pub fn side_by_side(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    columns: &[Column<'_>],
+) -> Result<(), PlotError> {
+    let rows = columns.first().map_or(0, |c| c.panels.len());
+    if columns.is_empty() || columns.iter().any(|c| c.panels.len() != rows) {
+        return Err(PlotError::Empty {
+            path: path.display().to_string(),
+            what: "columns with the same number of panels".to_string(),
+        });
+    }
+    let width = 40 + 620 * columns.len() as u32;
+    let height = 90 + 240 * rows as u32;
+    render(
+        path,
+        (width, height),
+        &Figure::SideBySide {
+            title,
+            x_label,
+            columns,
+        },
+    )
+}
+
 /// A track (x horizontal, y vertical) with equal scales, e.g. east against north.
 pub fn track(
     path: &Path,
@@ -116,6 +151,11 @@ enum Figure<'a> {
         y_label: &'a str,
         series: &'a [Series<'a>],
     },
+    SideBySide {
+        title: &'a str,
+        x_label: &'a str,
+        columns: &'a [Column<'a>],
+    },
     HeatMap(&'a HeatMap<'a>),
 }
 
@@ -132,6 +172,11 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, figure: &Figure<'_>) 
             y_label,
             series,
         } => draw_track(root, title, x_label, y_label, series),
+        Figure::SideBySide {
+            title,
+            x_label,
+            columns,
+        } => draw_side_by_side(root, title, x_label, columns),
         Figure::HeatMap(map) => draw_heat_map(root, map),
     }
 }
@@ -185,8 +230,51 @@ fn draw_stacked<DB: DrawingBackend>(
     let root = root.titled(title, ("sans-serif", 24)).map_err(e)?;
     let areas = root.split_evenly((panels.len().max(1), 1));
     for (area, panel) in areas.iter().zip(panels) {
+        let y_range = bounds(panel.series.iter().flat_map(|s| s.y.iter()));
+        draw_panel(area, x_label, panel, y_range)?;
+    }
+    Ok(())
+}
+
+fn draw_side_by_side<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    x_label: &str,
+    columns: &[Column<'_>],
+) -> DrawResult {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let root = root.titled(title, ("sans-serif", 24)).map_err(e)?;
+    let rows = columns.first().map_or(0, |c| c.panels.len());
+    let y_ranges: Vec<(f64, f64)> = (0..rows)
+        .map(|row| {
+            bounds(
+                columns
+                    .iter()
+                    .flat_map(|c| c.panels[row].series.iter().flat_map(|s| s.y.iter())),
+            )
+        })
+        .collect();
+    let areas = root.split_evenly((1, columns.len()));
+    for (area, column) in areas.iter().zip(columns) {
+        let area = area.titled(column.title, ("sans-serif", 20)).map_err(e)?;
+        let cells = area.split_evenly((rows, 1));
+        for ((cell, panel), y_range) in cells.iter().zip(&column.panels).zip(&y_ranges) {
+            draw_panel(cell, x_label, panel, *y_range)?;
+        }
+    }
+    Ok(())
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    x_label: &str,
+    panel: &Panel<'_>,
+    (y0, y1): (f64, f64),
+) -> DrawResult {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    {
         let (x0, x1) = bounds(panel.series.iter().flat_map(|s| s.x.iter()));
-        let (y0, y1) = bounds(panel.series.iter().flat_map(|s| s.y.iter()));
         let mut chart = ChartBuilder::on(area)
             .caption(panel.title, ("sans-serif", 18))
             .margin(8)
