@@ -11,6 +11,7 @@ use model_params::positive;
 
 use crate::error::RcsError;
 use crate::identifier::{ActuatorModel, check_identifier};
+use crate::wave_filter::{WaveEstimate, WaveFilter, WaveFilterKind, WaveFilterParams};
 
 /// Sample time the shipped identifier was trained at, s.
 pub const IDENTIFIER_SAMPLE_TIME: f64 = 0.1;
@@ -48,6 +49,8 @@ pub struct RcsConfig {
     pub compensator: CompensatorParams,
     /// Residual generation.
     pub scheme: ResidualScheme,
+    /// The wave filter FC1 steers on (off by default).
+    pub wave_filter: WaveFilterParams,
 }
 
 impl Default for RcsConfig {
@@ -57,6 +60,7 @@ impl Default for RcsConfig {
             autopilot: AutopilotParams::default(),
             compensator: CompensatorParams::default(),
             scheme: ResidualScheme::default(),
+            wave_filter: WaveFilterParams::default(),
         }
     }
 }
@@ -69,7 +73,8 @@ impl RcsConfig {
     pub fn validate(&self) -> Result<(), RcsError> {
         positive("ts", self.ts)?;
         self.autopilot.validate()?;
-        self.compensator.validate()
+        self.compensator.validate()?;
+        self.wave_filter.validate()
     }
 }
 
@@ -102,6 +107,14 @@ pub struct RcsOutputs {
     /// Heading of the reference ship, rad ([`ResidualScheme::ReferenceModel`]); the measured
     /// heading under [`ResidualScheme::NoriegaWang`].
     pub psi_ref: f64,
+    /// The heading FC1 steered on, rad: the wave filter's low-frequency estimate, or the
+    /// measured heading with the filter off.
+    pub psi_lf: f64,
+    /// The yaw rate FC1 steered on, rad/s: the wave filter's low-frequency estimate, or the
+    /// measured yaw rate with the filter off.
+    pub r_lf: f64,
+    /// The wave filter's estimate of the wave yaw, rad (0 with the filter off).
+    pub psi_wave_hat: f64,
 }
 
 /// The reconfigurable control system as one sampled controller.
@@ -116,7 +129,8 @@ pub struct RcsOutputs {
 /// ```text
 /// delta_hat(t) = ANFIS(delta_hat(t-1), delta_hat(t-2), v(t-1), v(t-2))   free run, clamped
 /// d(t)         = delta_measured(t) - delta_hat(t)
-/// u(t)         = FC1(psi_d - psi(t), r(t))
+/// u(t)         = FC1(psi_d - psi(t), r(t))                  filter off
+///              = FC1(psi_d - psi_lf(t), r_lf(t))            the wave filter's estimates
 /// v(t)         = FC2(psi_d - psi_ref(t), r_ref(t))     ReferenceModel (reference ship then
 ///                                                       steps Ts with rudder delta_hat(t))
 ///              = u(t)                                  NoriegaWang
@@ -153,6 +167,9 @@ pub struct RcsController {
     /// `delta_c` of the previous sample, deg (the gear lag seen by the compensator).
     previous_command_deg: Option<f64>,
     samples: u64,
+    /// Runs only while the configuration's wave filter is not off.
+    #[serde(default)]
+    wave_filter: WaveFilter,
 }
 
 /// The identifier state and, for the reference-model scheme, the reference ship.
@@ -183,6 +200,7 @@ impl RcsController {
             lower_loop: None,
             previous_command_deg: None,
             samples: 0,
+            wave_filter: WaveFilter::new(),
         })
     }
 
@@ -212,7 +230,34 @@ impl RcsController {
 
         let delta_hat = lower.identifier.estimate_deg(&self.fis, hard_over);
         let d = delta_measured - delta_hat;
-        let u = self.fc1.command_deg(psi_d - psi, r);
+        // Off: FC1 gets the measurements exactly as without a filter (no arithmetic added).
+        let filtered = match self.config.wave_filter.kind {
+            WaveFilterKind::Off => None,
+            WaveFilterKind::Passive | WaveFilterKind::Kalman => Some(
+                self.wave_filter
+                    .sample(
+                        &self.config.wave_filter,
+                        ts,
+                        inputs.psi,
+                        inputs.r,
+                        inputs.delta_measured,
+                    )
+                    // The configuration was validated, so this cannot fail; if it did, FC1
+                    // would steer on the measurements.
+                    .unwrap_or(WaveEstimate {
+                        psi_lf: inputs.psi,
+                        r_lf: inputs.r,
+                        psi_wave: 0.0,
+                    }),
+            ),
+        };
+        let u = match filtered {
+            None => self.fc1.command_deg(psi_d - psi, r),
+            Some(estimate) => self.fc1.command_deg(
+                psi_d - estimate.psi_lf.to_degrees(),
+                estimate.r_lf.to_degrees(),
+            ),
+        };
         let (model_input, psi_ref) = match &mut lower.reference_ship {
             Some(ship) => {
                 let psi_ref = ship.heading();
@@ -249,6 +294,9 @@ impl RcsController {
             d: d.to_radians(),
             delta_hat: delta_hat.to_radians(),
             psi_ref,
+            psi_lf: filtered.map_or(inputs.psi, |e| e.psi_lf),
+            r_lf: filtered.map_or(inputs.r, |e| e.r_lf),
+            psi_wave_hat: filtered.map_or(0.0, |e| e.psi_wave),
         }
     }
 
@@ -267,6 +315,27 @@ impl RcsController {
         params.validate()?;
         self.config.compensator = params;
         Ok(())
+    }
+
+    /// Replaces the wave filter's settings between samples. Switching its kind (off, passive,
+    /// Kalman) starts the new filter at the next sample from the measurements; changing only
+    /// its other settings keeps its state (the model is discretised again).
+    ///
+    /// # Errors
+    /// Invalid settings; the old ones are kept.
+    pub fn set_wave_filter(&mut self, params: WaveFilterParams) -> Result<(), RcsError> {
+        params.validate()?;
+        if params.kind != self.config.wave_filter.kind {
+            self.wave_filter.reset();
+        }
+        self.config.wave_filter = params;
+        Ok(())
+    }
+
+    /// The wave filter's state.
+    #[must_use]
+    pub fn wave_filter(&self) -> &WaveFilter {
+        &self.wave_filter
     }
 
     /// The identifier.
@@ -322,6 +391,7 @@ impl RcsController {
         self.lower_loop = None;
         self.previous_command_deg = None;
         self.samples = 0;
+        self.wave_filter.reset();
     }
 }
 

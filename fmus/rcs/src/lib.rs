@@ -12,6 +12,9 @@
 //! * [`controller`]: everything as one sampled controller, [`RcsController`], with the two
 //!   residual schemes ([`ResidualScheme::ReferenceModel`], Fig. 10, default;
 //!   [`ResidualScheme::NoriegaWang`], Fig. 9).
+//! * [`wave_filter`]: beyond the paper, the wave filter (off by default, or Fossen and
+//!   Strand's passive observer, or a Kalman filter) whose low-frequency heading and yaw rate
+//!   FC1 then steers on ([`WaveFilter`], [`WaveFilterParams`]).
 //!
 //! The closed loop around the controller (the real steering gear and Mariner, the paper's runs
 //! as presets and the performance metrics, with the results of the paper's runs) is the
@@ -45,6 +48,7 @@ pub mod compensator;
 pub mod controller;
 mod error;
 pub mod identifier;
+pub mod wave_filter;
 
 pub use autopilot::{AutopilotParams, ControlSurface, FuzzyAutopilot, control_surface, wrap_deg};
 pub use compensator::{Compensator, CompensatorKind, CompensatorParams, CompensatorSample};
@@ -54,3 +58,4 @@ pub use controller::{
 pub use error::RcsError;
 pub use identifier::ActuatorModel;
 pub use model_params::ParameterError;
+pub use wave_filter::{WaveEstimate, WaveFilter, WaveFilterKind, WaveFilterParams};
