@@ -40,6 +40,15 @@
     <Unit name="1/s">
       <BaseUnit s="-1"/>
     </Unit>
+    <Unit name="rad2">
+      <BaseUnit rad="2"/>
+    </Unit>
+    <Unit name="rad2/s">
+      <BaseUnit s="-1" rad="2"/>
+    </Unit>
+    <Unit name="rad2/s3">
+      <BaseUnit s="-3" rad="2"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="Angle">
@@ -53,6 +62,16 @@
     </SimpleType>
     <SimpleType name="Frequency">
       <Real quantity="Frequency" unit="1/s"/>
+    </SimpleType>
+    <SimpleType name="AngularFrequency">
+      <Real quantity="AngularVelocity" unit="rad/s"/>
+    </SimpleType>
+    <SimpleType name="WaveFilterType">
+      <Enumeration>
+        <Item name="off" value="1" description="No wave filter: FC1 steers on the measured heading and yaw rate"/>
+        <Item name="passive" value="2" description="Fossen and Strand's passive nonlinear observer, reduced to heading"/>
+        <Item name="kalman" value="3" description="A Kalman filter on the Nomoto, wave and bias model"/>
+      </Enumeration>
     </SimpleType>
   </TypeDefinitions>
   <LogCategories>
@@ -93,6 +112,15 @@
       <Real declaredType="Angle"/>
     </ScalarVariable>
     <ScalarVariable name="psi_ref" valueReference="15" causality="output" variability="discrete" initial="calculated" description="Heading of the reference ship of the lower loop (the real heading under the Noriega-Wang scheme)">
+      <Real declaredType="Angle"/>
+    </ScalarVariable>
+    <ScalarVariable name="psi_lf" valueReference="16" causality="output" variability="discrete" initial="calculated" description="The heading FC1 steers on: the wave filter's low-frequency estimate, or the measured heading psi with the filter off">
+      <Real declaredType="Angle"/>
+    </ScalarVariable>
+    <ScalarVariable name="r_lf" valueReference="17" causality="output" variability="discrete" initial="calculated" description="The yaw rate FC1 steers on: the wave filter's low-frequency estimate, or the measured yaw rate r with the filter off">
+      <Real declaredType="AngularVelocity"/>
+    </ScalarVariable>
+    <ScalarVariable name="psi_wave_hat" valueReference="18" causality="output" variability="discrete" initial="calculated" description="The wave filter's estimate of the wave-frequency yaw in the measured heading (0 with the filter off)">
       <Real declaredType="Angle"/>
     </ScalarVariable>
     <ScalarVariable name="compensator_on" valueReference="0" causality="parameter" variability="tunable" description="The paper's switch Compensator on/off">
@@ -146,6 +174,42 @@
     <ScalarVariable name="hard_over" valueReference="37" causality="parameter" variability="fixed" description="Rudder limit of the commands">
       <Real declaredType="Angle" start="0.6108652381980153" min="1e-6"/>
     </ScalarVariable>
+    <ScalarVariable name="wave_filter" valueReference="2" causality="parameter" variability="tunable" description="Wave filter FC1 steers on: 1 = off (the measurements), 2 = passive observer, 3 = Kalman filter. Switching starts the new filter at the next sample from the measurements">
+      <Enumeration declaredType="WaveFilterType" start="1" min="1" max="3"/>
+    </ScalarVariable>
+    <ScalarVariable name="wave_frequency" valueReference="40" causality="parameter" variability="tunable" description="Centre w0 of the filter's wave model: the encounter frequency of the wave spectrum's peak (default: sea state 5, T0 = 9.7 s, met at 15 kn with the waves 45 deg on the bow). A change keeps the filter's state">
+      <Real declaredType="AngularFrequency" start="0.88" min="1e-3"/>
+    </ScalarVariable>
+    <ScalarVariable name="wave_damping" valueReference="41" causality="parameter" variability="fixed" description="Relative damping lambda of the filter's wave model h(s) = s/(s^2 + 2 lambda w0 s + w0^2)">
+      <Real start="0.1" min="1e-6"/>
+    </ScalarVariable>
+    <ScalarVariable name="nomoto_gain" valueReference="42" causality="parameter" variability="fixed" description="Nomoto gain K of the filter's ship model T r' + r = K (delta + b): the Mariner's from a 10/10 zig-zag at 15 kn">
+      <Real declaredType="Frequency" start="0.054" min="1e-9"/>
+    </ScalarVariable>
+    <ScalarVariable name="nomoto_time_constant" valueReference="43" causality="parameter" variability="fixed" description="Nomoto time constant T of the filter's ship model: the Mariner's from a 10/10 zig-zag at 15 kn">
+      <Real declaredType="Time" start="24.0" min="1e-3"/>
+    </ScalarVariable>
+    <ScalarVariable name="notch_damping" valueReference="44" causality="parameter" variability="fixed" description="Passive observer: relative damping zeta_n of the notch's poles, greater than wave_damping; the notch's depth at w0 is wave_damping/notch_damping">
+      <Real start="1.0" min="1e-6"/>
+    </ScalarVariable>
+    <ScalarVariable name="cutoff_ratio" valueReference="45" causality="parameter" variability="fixed" description="Passive observer: the low-pass cut-off w_c over the wave frequency w0, above 1">
+      <Real start="1.1" min="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="observer_bandwidth" valueReference="46" causality="parameter" variability="fixed" description="Passive observer: natural frequency of the low-frequency estimation error (relative damping 0.707), which sets the gains k3 and k4">
+      <Real declaredType="AngularFrequency" start="0.1" min="1e-6"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_wave" valueReference="47" causality="parameter" variability="fixed" description="Kalman filter: intensity of the white noise driving the wave yaw rate">
+      <Real unit="rad2/s3" start="1e-5" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_yaw" valueReference="48" causality="parameter" variability="fixed" description="Kalman filter: intensity of the white yaw acceleration the Nomoto model leaves out">
+      <Real unit="rad2/s3" start="1e-9" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_bias" valueReference="49" causality="parameter" variability="fixed" description="Kalman filter: intensity of the random walk of the rudder bias b">
+      <Real unit="rad2/s" start="1e-8" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="r_heading" valueReference="50" causality="parameter" variability="fixed" description="Kalman filter: variance of the heading measurement">
+      <Real unit="rad2" start="1e-6" min="1e-15"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -155,6 +219,9 @@
       <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
+      <Unknown index="11" dependencies=""/>
+      <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="5"/>
@@ -163,6 +230,9 @@
       <Unknown index="8"/>
       <Unknown index="9"/>
       <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -243,11 +243,7 @@ impl WaveFilterParams {
     /// # Errors
     /// The first offending field, named as the FMU names it.
     pub fn validate(&self) -> Result<(), RcsError> {
-        positive("wave_frequency", self.wave_frequency)?;
-        positive("wave_damping", self.wave_damping)?;
-        positive("nomoto_gain", self.nomoto_gain)?;
-        positive("nomoto_time_constant", self.nomoto_time_constant)?;
-        finite("notch_damping", self.notch_damping)?;
+        self.validate_ranges()?;
         if self.notch_damping <= self.wave_damping {
             return Err(ParameterError::OutOfRange {
                 name: "notch_damping",
@@ -256,6 +252,21 @@ impl WaveFilterParams {
             }
             .into());
         }
+        self.gains_unchecked().map(|_| ())
+    }
+
+    /// Checks each setting against its own range only, not against the others (the notch
+    /// deeper than the wave model's damping, gains that place the poles): what an FMU can
+    /// check while its importer sets the values one by one, in any order.
+    ///
+    /// # Errors
+    /// The first offending field.
+    pub fn validate_ranges(&self) -> Result<(), RcsError> {
+        positive("wave_frequency", self.wave_frequency)?;
+        positive("wave_damping", self.wave_damping)?;
+        positive("nomoto_gain", self.nomoto_gain)?;
+        positive("nomoto_time_constant", self.nomoto_time_constant)?;
+        positive("notch_damping", self.notch_damping)?;
         finite("cutoff_ratio", self.cutoff_ratio)?;
         if self.cutoff_ratio <= 1.0 {
             return Err(ParameterError::OutOfRange {
@@ -266,7 +277,6 @@ impl WaveFilterParams {
             .into());
         }
         positive("observer_bandwidth", self.observer_bandwidth)?;
-        self.gains_unchecked().map(|_| ())?;
         non_negative("q_wave", self.q_wave)?;
         non_negative("q_yaw", self.q_yaw)?;
         non_negative("q_bias", self.q_bias)?;
@@ -622,4 +632,272 @@ impl WaveEstimate {
 fn wrap_pi(angle: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
     (angle + PI).rem_euclid(TAU) - PI
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TS: f64 = 0.1;
+
+    fn params(kind: WaveFilterKind) -> WaveFilterParams {
+        WaveFilterParams {
+            kind,
+            ..WaveFilterParams::default()
+        }
+    }
+
+    /// A Nomoto ship (the filter's own K and T, stepped exactly with the rudder held) steered
+    /// by a slow rudder sinusoid, its heading measured with a wave yaw of `wave_deg` at `w`:
+    /// the filter's estimates and the true heading and yaw rate at every sample.
+    fn run(kind: WaveFilterKind, wave_deg: f64, w: f64, seconds: f64) -> Vec<[f64; 5]> {
+        let p = params(kind);
+        let (k, t) = (p.nomoto_gain, p.nomoto_time_constant);
+        let mut filter = WaveFilter::new();
+        let (mut psi, mut r) = (0.0_f64, 0.0_f64);
+        let mut rows = Vec::new();
+        for n in 0..(seconds / TS) as usize {
+            let time = n as f64 * TS;
+            let rudder = 3f64.to_radians() * (0.02 * time).sin();
+            let measured = psi + wave_deg.to_radians() * (w * time).sin();
+            let e = filter.sample(&p, TS, measured, r, rudder).unwrap();
+            rows.push([time, e.psi_lf, e.r_lf, psi, r]);
+            // Exact step of T r' + r = K delta, psi' = r.
+            let decay = (-TS / t).exp();
+            let r_next = k * rudder + (r - k * rudder) * decay;
+            psi += k * rudder * TS + (r - k * rudder) * t * (1.0 - decay);
+            r = r_next;
+        }
+        rows
+    }
+
+    /// Amplitude of the component at `w` of `values` (sampled at TS from `t0`), by projection
+    /// over whole periods.
+    fn amplitude_at(w: f64, t0: f64, values: &[f64]) -> f64 {
+        let period_samples = (std::f64::consts::TAU / w / TS).round() as usize;
+        let n = values.len() / period_samples * period_samples;
+        let (mut s, mut c) = (0.0, 0.0);
+        for (i, v) in values[..n].iter().enumerate() {
+            let phase = w * (t0 + i as f64 * TS);
+            s += v * phase.sin();
+            c += v * phase.cos();
+        }
+        2.0 * s.hypot(c) / n as f64
+    }
+
+    #[test]
+    fn the_wave_frequency_is_cut_from_the_heading_and_the_yaw_rate() {
+        let w0 = WaveFilterParams::default().wave_frequency;
+        for (kind, factor) in [
+            (WaveFilterKind::Passive, 10.0),
+            (WaveFilterKind::Kalman, 10.0),
+        ] {
+            let rows = run(kind, 1.0, w0, 1200.0);
+            let settled = &rows[6000..];
+            let heading_error: Vec<f64> = settled.iter().map(|r| r[1] - r[3]).collect();
+            let rate_error: Vec<f64> = settled.iter().map(|r| r[2] - r[4]).collect();
+            let left = amplitude_at(w0, settled[0][0], &heading_error);
+            let rate_left = amplitude_at(w0, settled[0][0], &rate_error);
+            let attenuation = 1f64.to_radians() / left;
+            println!(
+                "{kind:?}: wave yaw at w0 attenuated {attenuation:.1} times in psi_lf; \
+                 left in r_lf {:.4} deg/s (in the measured heading's rate {:.4} deg/s)",
+                rate_left.to_degrees(),
+                w0
+            );
+            assert!(attenuation >= factor, "{kind:?}: {attenuation}");
+            // The wave's yaw rate is w0 * 1 deg = 0.88 deg/s: r_lf keeps under a tenth of it.
+            assert!(rate_left.to_degrees() < 0.088, "{kind:?}: {rate_left}");
+        }
+    }
+
+    #[test]
+    fn a_slow_ramp_passes_with_a_small_lag() {
+        // A steady turn of 0.2 deg/s with the rudder amidships, which the model can only
+        // explain by the bias: after it has settled the estimates follow.
+        for kind in [WaveFilterKind::Passive, WaveFilterKind::Kalman] {
+            let p = params(kind);
+            let mut filter = WaveFilter::new();
+            let rate = 0.2f64.to_radians();
+            let mut worst = (0.0_f64, 0.0_f64);
+            for n in 0..12_000 {
+                let time = n as f64 * TS;
+                let e = filter.sample(&p, TS, rate * time, 0.0, 0.0).unwrap();
+                if time >= 600.0 {
+                    worst.0 = worst.0.max((e.psi_lf - rate * time).abs());
+                    worst.1 = worst.1.max((e.r_lf - rate).abs());
+                }
+            }
+            println!(
+                "{kind:?}: ramp lag {:.5} deg, rate error {:.6} deg/s",
+                worst.0.to_degrees(),
+                worst.1.to_degrees()
+            );
+            // Under one sample of the ramp (0.02 deg): the passive observer lags by the half
+            // sample of the hold on its input.
+            assert!(worst.0.to_degrees() < 0.015, "{kind:?}: {worst:?}");
+            assert!(worst.1.to_degrees() < 0.001, "{kind:?}: {worst:?}");
+        }
+    }
+
+    #[test]
+    fn the_passive_observer_is_a_notch_at_w0_followed_by_a_low_pass() {
+        // With the LF part left aside, psi^/y = w_c/(s + w_c) (s^2 + 2 lambda w0 s + w0^2) /
+        // (s^2 + 2 zeta_n w0 s + w0^2): its gain at w0 is lambda/zeta_n |w_c/(j w0 + w_c)|.
+        let p = params(WaveFilterKind::Passive);
+        let g = p.passive_gains().unwrap();
+        let w0 = p.wave_frequency;
+        let numerator = 2.0 * w0 * (p.notch_damping - p.wave_damping);
+        assert!((g.k12 - numerator).abs() < 1e-15);
+        assert!((-g.k11 * w0 * w0 - numerator * g.k2).abs() < 1e-12);
+        assert!((g.k2 - p.cutoff_ratio * w0).abs() < 1e-15);
+        // Fossen's ordering for passivity: K3/K4 < w0 < w_c.
+        assert!(g.k3 / g.k4 < w0 && w0 < g.k2, "{g:?}");
+    }
+
+    #[test]
+    fn the_kalman_covariance_converges_to_the_riccati_fixed_point() {
+        let p = params(WaveFilterKind::Kalman);
+        let mut filter = WaveFilter::new();
+        let mut previous: Option<Matrix5> = None;
+        let mut change = f64::INFINITY;
+        // 2000 s: the bias, with its small random walk, is the slowest to settle.
+        for _ in 0..20_000 {
+            filter.sample(&p, TS, 0.0, 0.0, 0.0).unwrap();
+            let now = Matrix5::from_column_slice(&filter.state.as_ref().unwrap().p);
+            if let Some(before) = previous {
+                change = (now - before).norm() / now.norm();
+            }
+            previous = Some(now);
+        }
+        assert!(change < 1e-12, "relative change per sample {change}");
+        // The limit solves P = Phi (P - P c c^T P / (c^T P c + R)) Phi^T + Q.
+        let d = Discrete::new(p, TS).unwrap();
+        let prior = previous.unwrap();
+        let c = measurement_row();
+        let s = (c.transpose() * prior * c)[(0, 0)] + p.r_heading;
+        let updated = prior - prior * c * c.transpose() * prior / s;
+        let next = d.phi * updated * d.phi.transpose() + d.q;
+        assert!((next - prior).norm() / prior.norm() < 1e-10);
+        // And the same limit from a covariance ten times larger.
+        let mut wide = FilterState::aligned(&p, 0.0, 0.0, 0.0);
+        for v in &mut wide.p {
+            *v *= 10.0;
+        }
+        for _ in 0..20_000 {
+            wide.step(&d, 0.0);
+        }
+        let other = Matrix5::from_column_slice(&wide.p);
+        assert!((other - prior).norm() / prior.norm() < 1e-9);
+    }
+
+    #[test]
+    fn the_exact_discretisation_matches_a_fine_integration() {
+        // Phi and Gamma against 1000 RK4 steps of the model over Ts.
+        let p = params(WaveFilterKind::Kalman);
+        let d = Discrete::new(p, TS).unwrap();
+        let (a, b) = p.model();
+        let x0 = Vector5::from_column_slice(&[0.01, -0.02, 0.3, 0.004, -0.02]);
+        let rudder = 0.05;
+        let f = |x: &Vector5| a * x + b * rudder;
+        let mut x = x0;
+        let h = TS / 1000.0;
+        for _ in 0..1000 {
+            let k1 = f(&x);
+            let k2 = f(&(x + k1 * (h / 2.0)));
+            let k3 = f(&(x + k2 * (h / 2.0)));
+            let k4 = f(&(x + k3 * h));
+            x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+        }
+        let exact = d.phi * x0 + d.gamma * rudder;
+        assert!((exact - x).norm() < 1e-14, "{}", (exact - x).norm());
+    }
+
+    #[test]
+    fn non_finite_measurements_do_not_reach_the_state() {
+        for kind in [WaveFilterKind::Passive, WaveFilterKind::Kalman] {
+            let p = params(kind);
+            let mut filter = WaveFilter::new();
+            // Not started by a NaN heading: the measurement is passed on.
+            let e = filter.sample(&p, TS, f64::NAN, 0.0, 0.0).unwrap();
+            assert!(e.psi_lf.is_nan() && !filter.is_running());
+            let mut clean = WaveFilter::new();
+            for n in 0..500 {
+                let psi = 0.001 * n as f64;
+                let (bad_psi, bad_rudder) = if n % 7 == 3 {
+                    (f64::NAN, f64::INFINITY)
+                } else {
+                    (psi, 0.01)
+                };
+                let e = filter.sample(&p, TS, bad_psi, 0.0, bad_rudder).unwrap();
+                clean.sample(&p, TS, psi, 0.0, 0.01).unwrap();
+                assert!(e.psi_lf.is_finite() && e.r_lf.is_finite() && e.psi_wave.is_finite());
+            }
+            let state = filter.state.as_ref().unwrap();
+            assert!(state.x.iter().chain(&state.p).all(|v| v.is_finite()));
+            assert_eq!(state.rudder, 0.01, "the last finite rudder is kept");
+            // Skipped samples leave the estimate close to the one that saw them all.
+            let gap = (state.x[PSI] - clean.state.as_ref().unwrap().x[PSI]).abs();
+            assert!(gap < 1e-3, "{kind:?}: {gap}");
+        }
+    }
+
+    #[test]
+    fn a_restored_filter_continues_bit_for_bit() {
+        for kind in [WaveFilterKind::Passive, WaveFilterKind::Kalman] {
+            let p = params(kind);
+            let mut filter = WaveFilter::new();
+            let input = |n: usize| {
+                let t = n as f64 * TS;
+                (
+                    0.1 * (0.01 * t).sin() + 0.02 * (0.9 * t).sin(),
+                    0.02 * (0.03 * t).cos(),
+                )
+            };
+            for n in 0..1000 {
+                let (psi, rudder) = input(n);
+                filter.sample(&p, TS, psi, 0.0, rudder).unwrap();
+            }
+            let text = serde_json::to_string(&filter).unwrap();
+            let mut restored: WaveFilter = serde_json::from_str(&text).unwrap();
+            assert_eq!(restored, filter);
+            for n in 1000..1500 {
+                let (psi, rudder) = input(n);
+                let a = filter.sample(&p, TS, psi, 0.0, rudder).unwrap();
+                let b = restored.sample(&p, TS, psi, 0.0, rudder).unwrap();
+                assert_eq!(a.psi_lf.to_bits(), b.psi_lf.to_bits());
+                assert_eq!(a.r_lf.to_bits(), b.r_lf.to_bits());
+                assert_eq!(a.psi_wave.to_bits(), b.psi_wave.to_bits());
+            }
+        }
+    }
+
+    #[test]
+    fn bad_settings_name_the_field() {
+        let cases: [(fn(&mut WaveFilterParams), &str); 10] = [
+            (|p| p.wave_frequency = 0.0, "wave_frequency"),
+            (|p| p.wave_damping = f64::NAN, "wave_damping"),
+            (|p| p.nomoto_gain = -0.05, "nomoto_gain"),
+            (
+                |p| p.nomoto_time_constant = f64::INFINITY,
+                "nomoto_time_constant",
+            ),
+            (|p| p.notch_damping = 0.05, "notch_damping"),
+            (|p| p.cutoff_ratio = 0.9, "cutoff_ratio"),
+            (|p| p.observer_bandwidth = 0.001, "observer_bandwidth"),
+            (|p| p.q_wave = -1.0, "q_wave"),
+            (|p| p.q_bias = f64::NAN, "q_bias"),
+            (|p| p.r_heading = 0.0, "r_heading"),
+        ];
+        for (spoil, name) in cases {
+            let mut p = WaveFilterParams::default();
+            spoil(&mut p);
+            assert_eq!(p.validate().unwrap_err().parameter(), name);
+        }
+        assert_eq!(
+            WaveFilterKind::from_number(4).unwrap_err().parameter(),
+            "wave_filter"
+        );
+        assert!(WaveFilterParams::default().validate().is_ok());
+    }
 }

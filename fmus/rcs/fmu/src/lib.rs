@@ -4,8 +4,17 @@
 //!
 //! Interface (SI units; `model-descriptions/RcsController.xml` is the source of truth):
 //! inputs `psi`, `r`, `delta` (measured rudder), `psi_d`; outputs `delta_c` (= u + c, to the
-//! steering gear), `u`, `c`, `d`, `delta_hat`, `psi_ref`; the paper's switches
-//! `compensator_on` and `compensator` (1 = C1, 2 = C2) and the gains `k1`, `k2` are tunable.
+//! steering gear), `u`, `c`, `d`, `delta_hat`, `psi_ref`, and the wave filter's `psi_lf`,
+//! `r_lf` (what FC1 steers on) and `psi_wave_hat`; the paper's switches `compensator_on` and
+//! `compensator` (1 = C1, 2 = C2), the gains `k1`, `k2`, the wave filter's kind `wave_filter`
+//! (1 = off, 2 = passive, 3 = Kalman) and its `wave_frequency` are tunable.
+//!
+//! **Wave filter settings.** Before initialisation each setting is checked against its own
+//! range as it is set (the importer sets them one by one, in any order); the checks between
+//! settings (the notch deeper than `wave_damping`, gains that place the poles at
+//! `observer_bandwidth`) are made when initialisation ends, and while running on every change
+//! of a tunable one. Each refusal is an error whose message names the parameter; a refused
+//! value is not kept.
 //!
 //! **Sampling.** The controller samples at `start + k Ts` whatever the communication step. A
 //! sample at `t_k` uses the inputs set for the communication step that contains `t_k` (they are
@@ -19,7 +28,10 @@
 //! message naming the file.
 
 use fmi2_export::{Events, Experiment, Fmu, InstantiationContext, ModelError, StepOutcome};
-use rcs::{CompensatorKind, RcsConfig, RcsController, RcsInputs, RcsOutputs, ResidualScheme};
+use rcs::{
+    CompensatorKind, RcsConfig, RcsController, RcsInputs, RcsOutputs, ResidualScheme,
+    WaveFilterKind, WaveFilterParams,
+};
 use serde::{Deserialize, Serialize};
 
 include!(concat!(env!("OUT_DIR"), "/model_description.rs"));
@@ -58,6 +70,17 @@ impl RcsFmu {
                 .set_compensator(self.config.compensator)
                 .map_err(model_error)?;
         }
+        Ok(())
+    }
+
+    /// Takes the wave filter settings `params` if they are valid: each against its own range
+    /// before initialisation, all together once the controller runs.
+    fn apply_wave_filter(&mut self, params: WaveFilterParams) -> Result<(), ModelError> {
+        match &mut self.controller {
+            Some(controller) => controller.set_wave_filter(params).map_err(model_error)?,
+            None => params.validate_ranges().map_err(model_error)?,
+        }
+        self.config.wave_filter = params;
         Ok(())
     }
 
@@ -112,6 +135,7 @@ impl Fmu for RcsFmu {
     fn get_real(&self, vr: u32) -> Result<f64, ModelError> {
         let a = &self.config.autopilot;
         let c = &self.config.compensator;
+        let w = &self.config.wave_filter;
         Ok(match vr {
             vr::psi => self.inputs.psi,
             vr::r => self.inputs.r,
@@ -123,6 +147,20 @@ impl Fmu for RcsFmu {
             vr::d => self.outputs.d,
             vr::delta_hat => self.outputs.delta_hat,
             vr::psi_ref => self.outputs.psi_ref,
+            vr::psi_lf => self.outputs.psi_lf,
+            vr::r_lf => self.outputs.r_lf,
+            vr::psi_wave_hat => self.outputs.psi_wave_hat,
+            vr::wave_frequency => w.wave_frequency,
+            vr::wave_damping => w.wave_damping,
+            vr::nomoto_gain => w.nomoto_gain,
+            vr::nomoto_time_constant => w.nomoto_time_constant,
+            vr::notch_damping => w.notch_damping,
+            vr::cutoff_ratio => w.cutoff_ratio,
+            vr::observer_bandwidth => w.observer_bandwidth,
+            vr::q_wave => w.q_wave,
+            vr::q_yaw => w.q_yaw,
+            vr::q_bias => w.q_bias,
+            vr::r_heading => w.r_heading,
             vr::k1 => c.gain_c1,
             // The library works in degrees: 1/deg -> 1/rad.
             vr::k2 => c.gain_c2.to_degrees(),
@@ -143,6 +181,25 @@ impl Fmu for RcsFmu {
     }
 
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), ModelError> {
+        let mut filter = self.config.wave_filter;
+        let field = match vr {
+            vr::wave_frequency => Some(&mut filter.wave_frequency),
+            vr::wave_damping => Some(&mut filter.wave_damping),
+            vr::nomoto_gain => Some(&mut filter.nomoto_gain),
+            vr::nomoto_time_constant => Some(&mut filter.nomoto_time_constant),
+            vr::notch_damping => Some(&mut filter.notch_damping),
+            vr::cutoff_ratio => Some(&mut filter.cutoff_ratio),
+            vr::observer_bandwidth => Some(&mut filter.observer_bandwidth),
+            vr::q_wave => Some(&mut filter.q_wave),
+            vr::q_yaw => Some(&mut filter.q_yaw),
+            vr::q_bias => Some(&mut filter.q_bias),
+            vr::r_heading => Some(&mut filter.r_heading),
+            _ => None,
+        };
+        if let Some(field) = field {
+            *field = value;
+            return self.apply_wave_filter(filter);
+        }
         let a = &mut self.config.autopilot;
         let c = &mut self.config.compensator;
         let mut compensator_changed = true;
@@ -189,11 +246,19 @@ impl Fmu for RcsFmu {
                 ResidualScheme::ReferenceModel => 1,
                 ResidualScheme::NoriegaWang => 2,
             }),
+            vr::wave_filter => Ok(self.config.wave_filter.kind.number()),
             _ => Err(ModelError::new(format!("no Integer variable {vr}"))),
         }
     }
 
     fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), ModelError> {
+        if vr == vr::wave_filter {
+            let kind = WaveFilterKind::from_number(value).map_err(model_error)?;
+            return self.apply_wave_filter(WaveFilterParams {
+                kind,
+                ..self.config.wave_filter
+            });
+        }
         match (vr, value) {
             (vr::compensator, 1) => self.config.compensator.selector = CompensatorKind::C1,
             (vr::compensator, 2) => self.config.compensator.selector = CompensatorKind::C2,
