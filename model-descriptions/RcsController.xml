@@ -190,22 +190,22 @@
       <Real declaredType="Time" start="24.0" min="1e-3"/>
     </ScalarVariable>
     <ScalarVariable name="notch_damping" valueReference="44" causality="parameter" variability="fixed" description="Passive observer: relative damping zeta_n of the notch's poles, greater than wave_damping; the notch's depth at w0 is wave_damping/notch_damping">
-      <Real start="1.0" min="1e-6"/>
+      <Real start="2.0" min="1e-6"/>
     </ScalarVariable>
     <ScalarVariable name="cutoff_ratio" valueReference="45" causality="parameter" variability="fixed" description="Passive observer: the low-pass cut-off w_c over the wave frequency w0, above 1">
       <Real start="1.1" min="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="observer_bandwidth" valueReference="46" causality="parameter" variability="fixed" description="Passive observer: natural frequency of the low-frequency estimation error (relative damping 0.707), which sets the gains k3 and k4">
-      <Real declaredType="AngularFrequency" start="0.1" min="1e-6"/>
+      <Real declaredType="AngularFrequency" start="0.25" min="1e-6"/>
     </ScalarVariable>
     <ScalarVariable name="q_wave" valueReference="47" causality="parameter" variability="fixed" description="Kalman filter: intensity of the white noise driving the wave yaw rate">
-      <Real unit="rad2/s3" start="1e-5" min="0.0"/>
+      <Real unit="rad2/s3" start="3e-5" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="q_yaw" valueReference="48" causality="parameter" variability="fixed" description="Kalman filter: intensity of the white yaw acceleration the Nomoto model leaves out">
       <Real unit="rad2/s3" start="1e-9" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="q_bias" valueReference="49" causality="parameter" variability="fixed" description="Kalman filter: intensity of the random walk of the rudder bias b">
-      <Real unit="rad2/s" start="1e-8" min="0.0"/>
+      <Real unit="rad2/s" start="3e-4" min="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="r_heading" valueReference="50" causality="parameter" variability="fixed" description="Kalman filter: variance of the heading measurement">
       <Real unit="rad2" start="1e-6" min="1e-15"/>

@@ -210,12 +210,12 @@ impl Default for WaveFilterParams {
             wave_damping: 0.1,
             nomoto_gain: 0.054,
             nomoto_time_constant: 24.0,
-            notch_damping: 1.0,
+            notch_damping: 2.0,
             cutoff_ratio: 1.1,
-            observer_bandwidth: 0.1,
-            q_wave: 1.0e-5,
+            observer_bandwidth: 0.25,
+            q_wave: 3.0e-5,
             q_yaw: 1.0e-9,
-            q_bias: 1.0e-8,
+            q_bias: 3.0e-4,
             r_heading: 1.0e-6,
         }
     }
@@ -823,7 +823,8 @@ mod tests {
             assert!(e.psi_lf.is_nan() && !filter.is_running());
             let mut clean = WaveFilter::new();
             for n in 0..500 {
-                let psi = 0.001 * n as f64;
+                // A turn of 0.06 deg/s.
+                let psi = 1e-4 * n as f64;
                 let (bad_psi, bad_rudder) = if n % 7 == 3 {
                     (f64::NAN, f64::INFINITY)
                 } else {
@@ -836,9 +837,10 @@ mod tests {
             let state = filter.state.as_ref().unwrap();
             assert!(state.x.iter().chain(&state.p).all(|v| v.is_finite()));
             assert_eq!(state.rudder, 0.01, "the last finite rudder is kept");
-            // Skipped samples leave the estimate close to the one that saw them all.
+            // Skipped samples leave the estimate close to the one that saw them all (within
+            // a few samples' turn).
             let gap = (state.x[PSI] - clean.state.as_ref().unwrap().x[PSI]).abs();
-            assert!(gap < 1e-3, "{kind:?}: {gap}");
+            assert!(gap < 5e-4, "{kind:?}: {gap}");
         }
     }
 
