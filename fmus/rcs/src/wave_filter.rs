@@ -74,7 +74,7 @@
 //! k3 = (T/K) p w_lf^2
 //! ```
 //!
-//! (the defaults give `k3/k4 = 0.09 1/s`, well below `w0`).
+//! (the defaults give `k3/k4 = 0.16 1/s`, well below `w0`).
 //!
 //! # The Kalman filter
 //!
