@@ -876,7 +876,8 @@ mod tests {
 
     #[test]
     fn bad_settings_name_the_field() {
-        let cases: [(fn(&mut WaveFilterParams), &str); 10] = [
+        type Spoil = fn(&mut WaveFilterParams);
+        let cases: [(Spoil, &str); 10] = [
             (|p| p.wave_frequency = 0.0, "wave_frequency"),
             (|p| p.wave_damping = f64::NAN, "wave_damping"),
             (|p| p.nomoto_gain = -0.05, "nomoto_gain"),
