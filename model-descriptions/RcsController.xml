@@ -196,7 +196,7 @@
       <Real start="1.1" min="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="observer_bandwidth" valueReference="46" causality="parameter" variability="fixed" description="Passive observer: natural frequency of the low-frequency estimation error (relative damping 0.707), which sets the gains k3 and k4">
-      <Real declaredType="AngularFrequency" start="0.25" min="1e-6"/>
+      <Real declaredType="AngularFrequency" start="0.15" min="1e-6"/>
     </ScalarVariable>
     <ScalarVariable name="q_wave" valueReference="47" causality="parameter" variability="fixed" description="Kalman filter: intensity of the white noise driving the wave yaw rate">
       <Real unit="rad2/s3" start="3e-5" min="0.0"/>

@@ -90,9 +90,9 @@
 //!
 //! # Start, switching and bad measurements
 //!
-//! A filter starts at its first sample aligned with the measurements: `psi^ = psi_m`,
-//! `r^ = r_m` (the measured yaw rate, used only here), no wave yaw, and the bias that makes the
-//! measured rudder and yaw rate an equilibrium, `b^ = r_m/K - delta_m`. Switching the kind
+//! A filter starts at its first sample as on a steady course: `psi^ = psi_m`, `r^ = 0`, no
+//! wave yaw, and the measured rudder as the trim, `b^ = -delta_m`. The measured yaw rate is not
+//! used: at sea it carries the wave-frequency yaw rate. Switching the kind
 //! (off, passive, Kalman) starts the new filter that way at the next sample; changing its other
 //! parameters keeps the state and re-discretises the model. A non-finite heading skips the
 //! measurement (the estimates run on the model), a non-finite rudder is replaced by the last
@@ -212,7 +212,7 @@ impl Default for WaveFilterParams {
             nomoto_time_constant: 24.0,
             notch_damping: 2.0,
             cutoff_ratio: 1.1,
-            observer_bandwidth: 0.25,
+            observer_bandwidth: 0.15,
             q_wave: 3.0e-5,
             q_yaw: 1.0e-9,
             q_bias: 3.0e-4,
@@ -495,8 +495,8 @@ impl WaveFilter {
         })
     }
 
-    /// One sample: the measured heading `psi_m` (rad), yaw rate `r_m` (rad/s, used only to
-    /// start) and rudder angle `delta_m` (rad). With the kind off, it forgets its state and
+    /// One sample: the measured heading `psi_m` (rad), yaw rate `r_m` (rad/s, passed on while
+    /// there is no heading to start from) and rudder angle `delta_m` (rad). With the kind off, it forgets its state and
     /// returns the measurements as they are.
     ///
     /// # Errors
@@ -540,7 +540,7 @@ impl WaveFilter {
                     });
                 }
                 self.state
-                    .insert(FilterState::aligned(params, psi_m, r_m, delta_m))
+                    .insert(FilterState::aligned(params, psi_m, delta_m))
             }
         };
         if delta_m.is_finite() {
@@ -551,13 +551,17 @@ impl WaveFilter {
 }
 
 impl FilterState {
-    fn aligned(params: &WaveFilterParams, psi_m: f64, r_m: f64, delta_m: f64) -> Self {
+    fn aligned(params: &WaveFilterParams, psi_m: f64, delta_m: f64) -> Self {
         let rudder = if delta_m.is_finite() { delta_m } else { 0.0 };
-        let r = if r_m.is_finite() { r_m } else { 0.0 };
+        // A filter starts as on a steady course: the measured heading, no yaw rate, and the
+        // rudder the ship holds as its trim (delta + b = 0). Not the measured yaw rate: at sea
+        // the rate gyro carries the wave-frequency yaw rate (up to about 1 deg/s in sea state
+        // 5), which FC1 would steer on until the filter unlearns it; started that way, the
+        // passive observer's RMS heading error in B7-3 was 0.43 deg instead of 0.21 deg.
         let mut x = [0.0; N];
         x[PSI] = psi_m;
-        x[R] = r;
-        x[BIAS] = r / params.nomoto_gain - rudder;
+        x[R] = 0.0;
+        x[BIAS] = -rudder;
         let (w0, lambda, q) = (params.wave_frequency, params.wave_damping, params.q_wave);
         let mut p = Matrix5::zeros();
         p[(XI, XI)] = q / (4.0 * lambda * w0.powi(3));
@@ -780,7 +784,7 @@ mod tests {
         let next = d.phi * updated * d.phi.transpose() + d.q;
         assert!((next - prior).norm() / prior.norm() < 1e-10);
         // And the same limit from a covariance ten times larger.
-        let mut wide = FilterState::aligned(&p, 0.0, 0.0, 0.0);
+        let mut wide = FilterState::aligned(&p, 0.0, 0.0);
         for v in &mut wide.p {
             *v *= 10.0;
         }

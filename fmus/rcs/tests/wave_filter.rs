@@ -97,7 +97,7 @@ fn fc1_steers_on_the_estimates_and_the_rudder_moves_less() {
 }
 
 #[test]
-fn switching_starts_the_new_filter_from_the_measurements() {
+fn switching_starts_the_new_filter_on_the_measured_heading() {
     let mut c = controller(WaveFilterKind::Off);
     for k in 0..500 {
         c.sample(inputs(k));
@@ -107,7 +107,10 @@ fn switching_starts_the_new_filter_from_the_measurements() {
     c.set_wave_filter(params).unwrap();
     let first = c.sample(inputs(500));
     assert_eq!(first.psi_lf, inputs(500).psi);
-    assert_eq!(first.r_lf, inputs(500).r);
+    // As on a steady course: the rate gyro, which at sea carries the wave yaw rate, is not
+    // trusted at the start.
+    assert_ne!(inputs(500).r, 0.0);
+    assert_eq!(first.r_lf, 0.0);
     let next = c.sample(inputs(501));
     assert_ne!(next.psi_lf, inputs(501).psi);
     // A bad setting is refused and the old ones are kept.

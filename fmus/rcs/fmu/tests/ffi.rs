@@ -236,17 +236,19 @@ fn the_wave_filter_switches_during_a_run() {
         i.last_error()
     );
     assert_eq!(i.get_integer(&[vr::wave_filter]).unwrap(), vec![2]);
-    let passive: Vec<_> = (0..1200).map(|_| step(&i)).collect();
+    let passive: Vec<_> = (0..2400).map(|_| step(&i)).collect();
     assert_eq!(
         passive[0].1[0], passive[0].0,
         "aligned with the measurement"
     );
-    let settled = &passive[600..];
-    // psi_lf follows the slow turn, 0.001 t, with under a tenth of the wave's 1 deg left.
+    assert_eq!(passive[0].1[1], 0.0, "started as on a steady course");
+    // The filter started as on a steady course and learns the turn through its bias; once it
+    // has, psi_lf follows the slow turn, 0.001 t, with under a tenth of the wave's 1 deg left.
+    let settled = &passive[1800..];
     let wave_left = settled
         .iter()
         .enumerate()
-        .map(|(k, (_, out))| (out[0] - 0.001 * (120.0 + 0.1 * k as f64)).abs())
+        .map(|(k, (_, out))| (out[0] - 0.001 * (240.0 + 0.1 * k as f64)).abs())
         .fold(0.0, f64::max);
     assert!(
         wave_left < 0.1f64.to_radians(),
