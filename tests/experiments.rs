@@ -151,3 +151,122 @@ fn the_runs_at_sea_go_through_and_keep_the_course() {
         }
     }
 }
+
+/// The B7 runs: what the issue asks of each, measured.
+#[test]
+fn the_b7_runs_measure_what_the_residual_and_the_wave_filter_do() {
+    use ship_cosim::experiments::b7::{B7_RUNS, B7Metrics, b7_metrics};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
+    let mut results = std::collections::HashMap::new();
+    for run in &B7_RUNS {
+        let (series, failure) = experiments::run_system(
+            &run.system_path(&root),
+            Some(&run.scenario_path(&root)),
+            0.1,
+            None,
+            &run.variables(),
+            None,
+        )
+        .unwrap();
+        assert!(failure.is_none(), "{}: {failure:?}", run.id);
+        let metrics = b7_metrics(run, &series).unwrap();
+        results.insert(run.id, (series, metrics));
+    }
+    let calm = |id: &str| match &results[id].1 {
+        B7Metrics::Calm(m) => *m,
+        B7Metrics::Sea(_) => panic!("{id} is scored at sea"),
+    };
+    let sea = |id: &str| match &results[id].1 {
+        B7Metrics::Sea(m) => m.clone(),
+        B7Metrics::Calm(_) => panic!("{id} is scored in calm water"),
+    };
+    // B7-1 under Noriega and Wang's residual with the paper's C1: the bias and the rudder
+    // offset leave the same residual and the same compensation; only the sensor's error (which
+    // the residual cannot see) tells them apart.
+    let (bias, offset) = (calm("b7-1-nw-bias-c1"), calm("b7-1-nw-offset-c1"));
+    assert!(
+        (bias.late_mean_c_deg - offset.late_mean_c_deg).abs() < 0.3,
+        "{bias:?} {offset:?}"
+    );
+    assert!(bias.late_mean_c_deg < -2.5, "{bias:?}");
+    assert!((bias.late_mean_d_deg - offset.late_mean_d_deg).abs() < 0.1);
+    assert!(
+        (bias.late_rudder_sensor_error_deg - 3.0).abs() < 1e-9,
+        "{bias:?}"
+    );
+    assert!(
+        offset.late_rudder_sensor_error_deg.abs() < 1e-12,
+        "{offset:?}"
+    );
+    // Without a compensator both residuals stand at about +3 deg.
+    for id in ["b7-1-nw-bias", "b7-1-nw-offset"] {
+        assert!((calm(id).late_mean_d_deg - 3.0).abs() < 0.2, "{id}");
+    }
+    // The paper's plain C1 on the reference-model residual winds up to its bound for a sensor
+    // bias: it "compensates" a healthy gear.
+    assert!((calm("b7-1-bias-c1-plain").late_mean_c_deg + 10.0).abs() < 1e-9);
+    // B7-2: a frozen gyrocompass in the middle of the turn sends the ship round in circles;
+    // the reference turn ends on its course.
+    assert!((calm("b7-2-turn").final_heading_deg - 30.0).abs() < 0.1);
+    let frozen = calm("b7-2-freeze");
+    assert!(frozen.final_heading_deg > 180.0, "{frozen:?}");
+    assert!(frozen.late_mean_yaw_rate_deg_s > 0.3, "{frozen:?}");
+    // B7-3: each wave filter halves the rudder rate at least, and the heading is no worse.
+    let off = sea("b7-3-off");
+    for id in ["b7-3-passive", "b7-3-kalman"] {
+        let m = sea(id);
+        assert!(
+            m.rms_rudder_rate_deg_s < 0.5 * off.rms_rudder_rate_deg_s,
+            "{id}: {m:?}"
+        );
+        assert!(
+            m.rms_heading_error_deg < 1.25 * off.rms_heading_error_deg,
+            "{id}: {m:?}"
+        );
+    }
+    // B7-4: at sea with a wave filter the B6 faults leave no limit cycle; without one they do.
+    assert!(sea("b7-4-off").settled_rms_heading_error_deg > 3.0);
+    for id in [
+        "b7-4-passive",
+        "b7-4-kalman",
+        "b7-4-turn-passive",
+        "b7-4-turn-kalman",
+    ] {
+        assert!(sea(id).settled_rms_heading_error_deg < 0.5, "{id}");
+    }
+    // ...while C1 false-alarms to its bound on a healthy gear at sea, filter or not.
+    for id in ["b7-4-passive-healthy-c1", "b7-4-kalman-healthy-c1"] {
+        assert!((sea(id).max_abs_c_deg - 10.0).abs() < 1e-9, "{id}");
+    }
+    // A scenario that sets wave_filter "off" (by its item name) changes no bit of the sea run.
+    let (off_series, _) = &results["b7-3-off"];
+    let (healthy, _) = experiments::run_system(
+        &root.join("sea-ss5").join("SystemStructure.ssd"),
+        Some(&root.join("sea-scenarios").join("healthy.json")),
+        0.1,
+        None,
+        &B7_RUNS[15].variables(),
+        None,
+    )
+    .unwrap();
+    assert_eq!(B7_RUNS[15].id, "b7-3-off");
+    assert_eq!(off_series.rows, healthy.rows);
+    // The calm system with the Sensors FMU at its defaults is the paper's loop bit for bit:
+    // the B6 course change in b7-calm equals B6-1 over its 300 s.
+    let (b6, _) = experiments::run_system(
+        &root.join("b6-1").join("SystemStructure.ssd"),
+        Some(&root.join("b6-1").join("scenario.json")),
+        0.1,
+        None,
+        &["ship.psi", "gear.delta", "rcs.delta_c", "rcs.u"],
+        None,
+    )
+    .unwrap();
+    let (sensed, _) = &results["b7-4-calm-off"];
+    for name in ["ship.psi", "gear.delta", "rcs.delta_c", "rcs.u"] {
+        let (a, b) = (b6.column(name).unwrap(), sensed.column(name).unwrap());
+        assert_eq!(a.len(), 3001);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&a), bits(&b[..3001]), "{name}");
+    }
+}

@@ -51,11 +51,6 @@ impl B7Experiment {
             B7Experiment::FaultsAtSea => "B7-4",
         }
     }
-
-    /// Whether its runs are at sea (scored with [`SeaMetrics`]).
-    pub fn at_sea(self) -> bool {
-        matches!(self, B7Experiment::WaveFilter | B7Experiment::FaultsAtSea)
-    }
 }
 
 /// One run: a system folder and a scenario.
@@ -75,14 +70,17 @@ pub struct B7Run {
     pub wave_filter: &'static str,
     /// When the fault (or, for B7-3, nothing) starts, s.
     pub onset: f64,
+    /// Scored by [`SeaMetrics`] (B7-3, B7-4), else by [`FaultMetrics`].
+    pub sea_metrics: bool,
 }
 
 const CALM: &str = "b7-calm";
 const CALM_NORIEGA_WANG: &str = "b7-calm-nw";
 const SEA: &str = "sea-ss5";
-const REFERENCE: &str = "reference model";
-const REFERENCE_PLAIN: &str = "reference model, plain C1";
-const NORIEGA_WANG_PLAIN: &str = "Noriega-Wang, plain C1";
+const SEA_TURN: &str = "sea-ss5-turn";
+const REFERENCE: &str = "reference model (Fig. 10)";
+const REFERENCE_PLAIN: &str = "reference model (Fig. 10), plain C1";
+const NORIEGA_WANG_PLAIN: &str = "Noriega-Wang (Fig. 9), plain C1";
 const BIAS: &str = "rudder sensor bias +3 deg";
 const OFFSET: &str = "rudder offset +3 deg";
 
@@ -104,6 +102,31 @@ const fn calm(
         compensator,
         wave_filter: "off",
         onset: 100.0,
+        sea_metrics: false,
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+const fn scored(
+    id: &'static str,
+    experiment: B7Experiment,
+    system: &'static str,
+    scenario: &'static str,
+    fault: &'static str,
+    compensator: &'static str,
+    wave_filter: &'static str,
+) -> B7Run {
+    B7Run {
+        id,
+        experiment,
+        system,
+        scenario,
+        fault,
+        residual: REFERENCE,
+        compensator,
+        wave_filter,
+        onset: 0.0,
+        sea_metrics: true,
     }
 }
 
@@ -114,21 +137,42 @@ const fn at_sea(
     compensator: &'static str,
     wave_filter: &'static str,
 ) -> B7Run {
-    B7Run {
+    scored(id, experiment, SEA, id, fault, compensator, wave_filter)
+}
+
+/// A B7-4 run of the course change in sea state 5, with the scenario of the course keeping.
+const fn turn(
+    id: &'static str,
+    scenario: &'static str,
+    compensator: &'static str,
+    wave_filter: &'static str,
+) -> B7Run {
+    scored(
         id,
-        experiment,
-        system: SEA,
-        scenario: id,
-        fault,
-        residual: REFERENCE,
+        B7Experiment::FaultsAtSea,
+        SEA_TURN,
+        scenario,
+        "B6",
         compensator,
         wave_filter,
-        onset: 0.0,
-    }
+    )
+}
+
+/// A B7-4 run of the paper's B6 course change in calm water, with a wave filter.
+const fn calm_b6(id: &'static str, compensator: &'static str, wave_filter: &'static str) -> B7Run {
+    scored(
+        id,
+        B7Experiment::FaultsAtSea,
+        CALM,
+        id,
+        "B6",
+        compensator,
+        wave_filter,
+    )
 }
 
 /// Every B7 run.
-pub const B7_RUNS: [B7Run; 33] = [
+pub const B7_RUNS: [B7Run; 48] = [
     calm("b7-1-bias", CALM, "b7-1-bias", BIAS, REFERENCE, "off"),
     calm("b7-1-bias-c1", CALM, "b7-1-bias-c1", BIAS, REFERENCE, "C1"),
     calm("b7-1-bias-c2", CALM, "b7-1-bias-c2", BIAS, REFERENCE, "C2"),
@@ -207,6 +251,7 @@ pub const B7_RUNS: [B7Run; 33] = [
         compensator: "off",
         wave_filter: "off",
         onset: 100.0,
+        sea_metrics: false,
     },
     B7Run {
         id: "b7-2-freeze",
@@ -218,6 +263,7 @@ pub const B7_RUNS: [B7Run; 33] = [
         compensator: "off",
         wave_filter: "off",
         onset: 100.0,
+        sea_metrics: false,
     },
     B7Run {
         id: "b7-2-freeze-c1",
@@ -229,6 +275,7 @@ pub const B7_RUNS: [B7Run; 33] = [
         compensator: "C1",
         wave_filter: "off",
         onset: 100.0,
+        sea_metrics: false,
     },
     at_sea("b7-3-off", B7Experiment::WaveFilter, "none", "off", "off"),
     at_sea(
@@ -332,6 +379,21 @@ pub const B7_RUNS: [B7Run; 33] = [
         "C2",
         "off",
     ),
+    turn("b7-4-turn-passive", "b7-4-passive", "off", "passive"),
+    turn("b7-4-turn-passive-c1", "b7-4-passive-c1", "C1", "passive"),
+    turn("b7-4-turn-passive-c2", "b7-4-passive-c2", "C2", "passive"),
+    turn("b7-4-turn-kalman", "b7-4-kalman", "off", "kalman"),
+    turn("b7-4-turn-kalman-c1", "b7-4-kalman-c1", "C1", "kalman"),
+    turn("b7-4-turn-kalman-c2", "b7-4-kalman-c2", "C2", "kalman"),
+    calm_b6("b7-4-calm-off", "off", "off"),
+    calm_b6("b7-4-calm-off-c1", "C1", "off"),
+    calm_b6("b7-4-calm-off-c2", "C2", "off"),
+    calm_b6("b7-4-calm-passive", "off", "passive"),
+    calm_b6("b7-4-calm-passive-c1", "C1", "passive"),
+    calm_b6("b7-4-calm-passive-c2", "C2", "passive"),
+    calm_b6("b7-4-calm-kalman", "off", "kalman"),
+    calm_b6("b7-4-calm-kalman-c1", "C1", "kalman"),
+    calm_b6("b7-4-calm-kalman-c2", "C2", "kalman"),
 ];
 
 impl B7Run {
@@ -347,7 +409,7 @@ impl B7Run {
 
     pub fn title(&self) -> String {
         format!(
-            "{} {}: {}; {} residual, compensator {}, wave filter {}",
+            "{} {}: {}; {} residual; compensator {}, wave filter {}",
             self.experiment.label(),
             self.id,
             self.fault,
@@ -359,7 +421,7 @@ impl B7Run {
 
     /// The variables to record.
     pub fn variables(&self) -> Vec<&'static str> {
-        let mut variables = if self.experiment.at_sea() {
+        let mut variables = if self.system.starts_with("sea") {
             super::sea::SEA_VARIABLES.to_vec()
         } else {
             let mut calm = super::CLOSED_LOOP_VARIABLES.to_vec();
@@ -499,13 +561,15 @@ pub fn fault_cells(run: &B7Run, m: &FaultMetrics) -> Vec<String> {
 }
 
 /// The columns of the table of the runs at sea.
-pub const SEA_COLUMNS: [&str; 13] = [
+pub const SEA_COLUMNS: [&str; 15] = [
     "run",
     "exp.",
+    "system",
     "gear",
     "wave filter",
     "comp.",
     "RMS heading error (deg)",
+    "2nd half: RMS heading error (deg)",
     "2nd half: max heading error (deg)",
     "RMS rudder rate (deg/s)",
     "command TV (deg)",
@@ -520,6 +584,12 @@ pub fn sea_cells(run: &B7Run, m: &SeaMetrics) -> Vec<String> {
     vec![
         run.id.to_string(),
         run.experiment.label().to_string(),
+        match run.system {
+            SEA => "SS5, course keeping",
+            SEA_TURN => "SS5, course change 30 deg",
+            _ => "calm, course change 30 deg",
+        }
+        .to_string(),
         if run.fault == "B6" {
             "B6 faults"
         } else {
@@ -529,6 +599,7 @@ pub fn sea_cells(run: &B7Run, m: &SeaMetrics) -> Vec<String> {
         run.wave_filter.to_string(),
         run.compensator.to_string(),
         format!("{:.3}", m.rms_heading_error_deg),
+        format!("{:.3}", m.settled_rms_heading_error_deg),
         format!("{:.2}", m.settled_max_abs_heading_error_deg),
         format!("{:.3}", m.rms_rudder_rate_deg_s),
         format!("{:.0}", m.command_total_variation_deg),
@@ -548,7 +619,7 @@ pub enum B7Metrics {
 
 /// The measures of a recorded run.
 pub fn b7_metrics(run: &B7Run, series: &TimeSeries) -> Result<B7Metrics, ResultsError> {
-    if run.experiment.at_sea() {
+    if run.sea_metrics {
         super::sea::sea_metrics(series).map(B7Metrics::Sea)
     } else {
         fault_metrics(series, run.onset).map(B7Metrics::Calm)
@@ -712,8 +783,8 @@ pub fn draw_cannot_tell_apart(
         },
     ];
     let title = format!(
-        "What the residual cannot tell apart ({} residual, compensator {})",
-        bias.0.residual, bias.0.compensator
+        "What the residual cannot tell apart: {} residual",
+        bias.0.residual
     );
     let paths = super::figure_paths(dir, stem);
     for path in &paths {
