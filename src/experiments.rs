@@ -161,6 +161,29 @@ pub(crate) fn figure_paths(dir: &Path, id: &str) -> Vec<PathBuf> {
         .collect()
 }
 
+/// Stacked `panels` under `title` in `dir` as `<id>.png` and `<id>.svg`.
+pub(crate) fn save_stacked(
+    dir: &Path,
+    id: &str,
+    title: &str,
+    panels: &[Panel<'_>],
+) -> Result<Vec<PathBuf>, plot::PlotError> {
+    let paths = figure_paths(dir, id);
+    for path in &paths {
+        plot::stacked(path, title, "time (s)", panels)?;
+    }
+    Ok(paths)
+}
+
+/// The panel of the compensation `c` and the residual `d` (deg) over `t`.
+pub(crate) fn compensation_panel<'a>(t: &'a [f64], c: &'a [f64], d: &'a [f64]) -> Panel<'a> {
+    Panel {
+        title: "compensation c and residual d",
+        y_label: "angle (deg)",
+        series: vec![Series::line("d", t, d), Series::line("c", t, c)],
+    }
+}
+
 /// The panels of the paper's Figs. 12-15 (or Fig. 8) for a run, in `dir` as PNG and SVG.
 pub fn draw(
     experiment: &PaperExperiment,

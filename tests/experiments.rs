@@ -240,17 +240,22 @@ fn the_b7_runs_measure_what_the_residual_and_the_wave_filter_do() {
     }
     // A scenario that sets wave_filter "off" (by its item name) changes no bit of the sea run.
     let (off_series, _) = &results["b7-3-off"];
+    let off_run = B7_RUNS.iter().find(|r| r.id == "b7-3-off").unwrap();
     let (healthy, _) = experiments::run_system(
         &root.join("sea-ss5").join("SystemStructure.ssd"),
         Some(&root.join("sea-scenarios").join("healthy.json")),
         0.1,
         None,
-        &B7_RUNS[15].variables(),
+        &off_run.variables(),
         None,
     )
     .unwrap();
-    assert_eq!(B7_RUNS[15].id, "b7-3-off");
-    assert_eq!(off_series.rows, healthy.rows);
+    let bits = |rows: &[Vec<f64>]| -> Vec<Vec<u64>> {
+        rows.iter()
+            .map(|row| row.iter().map(|x| x.to_bits()).collect())
+            .collect()
+    };
+    assert_eq!(bits(&off_series.rows), bits(&healthy.rows));
     // The calm system with the Sensors FMU at its defaults is the paper's loop bit for bit:
     // the B6 course change in b7-calm equals B6-1 over its 300 s.
     let (b6, _) = experiments::run_system(

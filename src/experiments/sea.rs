@@ -258,16 +258,7 @@ pub fn draw_sea(
                 Series::line("delta (actual)", &t, &delta),
             ],
         },
-        Panel {
-            title: "compensation c and residual d",
-            y_label: "angle (deg)",
-            series: vec![Series::line("d", &t, &d), Series::line("c", &t, &c)],
-        },
+        super::compensation_panel(&t, &c, &d),
     ];
-    let title = run.title();
-    let paths = super::figure_paths(dir, &run.id());
-    for path in &paths {
-        plot::stacked(path, &title, "time (s)", &panels)?;
-    }
-    Ok(paths)
+    super::save_stacked(dir, &run.id(), &run.title(), &panels)
 }
