@@ -48,7 +48,7 @@ mod run;
 pub use heat_map::{CellCount, HeatMapTable, heat_map_table};
 pub use output::write_csv;
 pub use reduce::{Reduce, ReduceError, percentile};
-pub use run::{Row, RunError, run};
+pub use run::{Row, RunError, Runner, run};
 
 use closed_loop::{Metrics, SeaMetrics};
 use cosim::execution::{Algorithm, ExecutionError};
@@ -228,6 +228,36 @@ impl Scores {
     }
 }
 
+/// The scores of a recorded run, as a sweep scores its scenarios: the closed-loop metrics
+/// (the course change is the set point at the controller's first sample) and, with
+/// [`MetricSet::Sea`], those at sea. The series must hold the closed-loop variables
+/// ([`crate::experiments::CLOSED_LOOP_VARIABLES`]), and `ship.north` and `ship.east` at sea.
+///
+/// # Errors
+/// A variable the metrics need is not in the series, or the series has no point after the
+/// start.
+pub fn scores_of_series(
+    series: &cosim::timeseries::TimeSeries,
+    metrics: MetricSet,
+) -> Result<Scores, cosim::timeseries::ResultsError> {
+    let psi_d = series.require("rcs.psi_d", "the results")?;
+    let course_change_deg = psi_d
+        .get(1)
+        .copied()
+        .ok_or_else(|| cosim::timeseries::ResultsError::Format {
+            path: "the results".to_string(),
+            line: 2,
+            message: "no point after the start".to_string(),
+        })?
+        .to_degrees();
+    let calm = crate::experiments::metrics(series, course_change_deg)?;
+    let sea = match metrics {
+        MetricSet::Calm => None,
+        MetricSet::Sea => Some(crate::experiments::sea::sea_metrics(series)?),
+    };
+    Ok(Scores { calm, sea })
+}
+
 impl Sweep {
     /// Reads a sweep file (`.yaml`, `.yml` or `.json`).
     pub fn from_path(path: impl AsRef<Path>) -> Result<Sweep, SweepError> {
@@ -246,6 +276,25 @@ impl Sweep {
 
     pub fn is_empty(&self) -> bool {
         self.len() == 0
+    }
+
+    /// What scenario `index` is, as one line of text: the run settings (stop, step, the
+    /// fixed settings) and, per axis, its level's label and settings. Two scenarios with the
+    /// same key run the same (on the same system); a distributed sweep hashes it to tell a
+    /// row it has from one it lacks.
+    pub fn scenario_key(&self, index: usize) -> String {
+        let mut key = format!(
+            "stop={:?};step={:?};algorithm={:?};metrics={:?};set={:?}",
+            self.stop, self.step, self.algorithm, self.metrics, self.fixed
+        );
+        for (axis, &level) in self.axes.iter().zip(&self.levels_of(index)) {
+            let level = &axis.levels[level];
+            key.push_str(&format!(
+                ";{:?}={:?}{:?}",
+                axis.name, level.label, level.set
+            ));
+        }
+        key
     }
 
     /// The level of each axis in scenario `index` (the last axis varies fastest).

@@ -7,8 +7,8 @@ use closed_loop::{LoopSample, MetricOptions, Metrics, Position, SeaMetrics};
 use cosim::Simulation;
 use cosim::execution::{self, Binding, Execution, ExecutionError, Probe, ProbeReader};
 use cosim::slave::Value;
-use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 /// The sweep's assignments resolved against the loaded system.
@@ -128,9 +128,9 @@ impl execution::Observer for LoopObserver {
 }
 
 /// A loaded system that runs scenarios one after another.
-struct Worker<'a> {
-    sweep: &'a Sweep,
-    resolved: &'a Resolved,
+struct Worker {
+    sweep: Arc<Sweep>,
+    resolved: Arc<Resolved>,
     simulation: Simulation,
     probes: Vec<Probe>,
     used: bool,
@@ -175,9 +175,9 @@ fn load(sweep: &Sweep) -> Result<(Simulation, Vec<Probe>), SweepError> {
     Ok((simulation, probes))
 }
 
-impl<'a> Worker<'a> {
-    fn new(sweep: &'a Sweep, resolved: &'a Resolved) -> Result<Self, SweepError> {
-        let (simulation, probes) = load(sweep)?;
+impl Worker {
+    fn new(sweep: Arc<Sweep>, resolved: Arc<Resolved>) -> Result<Self, SweepError> {
+        let (simulation, probes) = load(&sweep)?;
         Ok(Worker {
             sweep,
             resolved,
@@ -203,8 +203,8 @@ impl<'a> Worker<'a> {
         if self.used {
             if let Err(error) = self.simulation.reset() {
                 // An FMU that cannot reset (one that failed fatally, say) is loaded anew.
-                let (simulation, _) =
-                    load(self.sweep).map_err(|l| RunError::Reload(Box::new(error), Box::new(l)))?;
+                let (simulation, _) = load(&self.sweep)
+                    .map_err(|l| RunError::Reload(Box::new(error), Box::new(l)))?;
                 self.simulation = simulation;
             }
         }
@@ -244,6 +244,40 @@ impl<'a> Worker<'a> {
     }
 }
 
+/// One loaded system that runs any scenario of a sweep, by its index, on the calling thread:
+/// what a worker of a distributed sweep keeps between its chunks. Its rows are those of
+/// [`run`] for the same indices, bit for bit: the same loading, the same reset between
+/// scenarios.
+pub struct Runner(Worker);
+
+impl Runner {
+    /// Loads the sweep's system and resolves its settings against it.
+    ///
+    /// # Errors
+    /// The system, its scenario or a setting of the sweep does not load or fit.
+    pub fn new(sweep: Sweep) -> Result<Runner, SweepError> {
+        let (simulation, probes) = load(&sweep)?;
+        let resolved = Arc::new(resolve(&sweep, &simulation)?);
+        Ok(Runner(Worker {
+            sweep: Arc::new(sweep),
+            resolved,
+            simulation,
+            probes,
+            used: false,
+        }))
+    }
+
+    /// Runs scenario `index` (below [`Sweep::len`]).
+    pub fn run(&mut self, index: usize) -> Row {
+        self.0.run(index)
+    }
+
+    /// The sweep it runs.
+    pub fn sweep(&self) -> &Sweep {
+        &self.0.sweep
+    }
+}
+
 /// Runs every scenario of `sweep` on `threads` threads; `progress` is called with the number
 /// of finished scenarios. The rows come back in scenario order; a scenario that fails has its
 /// error in its row and does not stop the others.
@@ -256,8 +290,9 @@ pub fn run(
     // starts.
     let resolved = {
         let (simulation, _) = load(sweep)?;
-        resolve(sweep, &simulation)?
+        Arc::new(resolve(sweep, &simulation)?)
     };
+    let shared = Arc::new(sweep.clone());
     let threads = threads.max(1);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -273,7 +308,7 @@ pub fn run(
     let rows: Mutex<Vec<Option<Row>>> = Mutex::new((0..count).map(|_| None).collect());
     let load_failure: Mutex<Option<SweepError>> = Mutex::new(None);
     pool.broadcast(|_| {
-        let mut worker = match Worker::new(sweep, &resolved) {
+        let mut worker = match Worker::new(Arc::clone(&shared), Arc::clone(&resolved)) {
             Ok(worker) => worker,
             Err(error) => {
                 *load_failure.lock().unwrap_or_else(|p| p.into_inner()) = Some(error);

@@ -94,12 +94,81 @@ impl Simulation {
 
     /// The co-simulation algorithm.
     pub fn algorithm(mut self, algorithm: Algorithm) -> Self {
-        self.execution.set_algorithm(algorithm);
+        self.set_algorithm(algorithm);
         self
     }
 
     /// Gauss-Seidel in this order of component names (each component once).
-    pub fn gauss_seidel_order(self, names: &[impl AsRef<str>]) -> Result<Self, ExecutionError> {
+    pub fn gauss_seidel_order(mut self, names: &[impl AsRef<str>]) -> Result<Self, ExecutionError> {
+        self.set_gauss_seidel_order(names)?;
+        Ok(self)
+    }
+
+    /// The communication step, s.
+    pub fn step(mut self, step: f64) -> Result<Self, ExecutionError> {
+        self.set_step(step)?;
+        Ok(self)
+    }
+
+    /// The stop time, s. Without one, a run stops at the system's DefaultExperiment stopTime,
+    /// else at the scenario's end.
+    pub fn stop(mut self, stop: f64) -> Self {
+        self.set_stop(stop);
+        self
+    }
+
+    /// Reads an OSP scenario (JSON or YAML) and checks its events against the system.
+    pub fn scenario(self, path: impl AsRef<Path>) -> Result<Self, ExecutionError> {
+        let scenario = Scenario::from_path(path)?;
+        self.with_scenario(scenario)
+    }
+
+    /// Takes a scenario already read (e.g. parsed from text with [`Scenario::parse`]) and
+    /// checks its events against the system.
+    pub fn with_scenario(mut self, scenario: Scenario) -> Result<Self, ExecutionError> {
+        self.set_scenario(scenario)?;
+        Ok(self)
+    }
+
+    /// Records these variables (`component.variable`) at every communication point.
+    pub fn record(mut self, paths: &[impl AsRef<str>]) -> Result<Self, ExecutionError> {
+        self.set_recorded(paths)?;
+        Ok(self)
+    }
+
+    /// Records every output of every component.
+    pub fn record_outputs(mut self) -> Result<Self, ExecutionError> {
+        self.set_recorded(&self.output_paths())?;
+        Ok(self)
+    }
+
+    /// Measures the time spent in each FMU's calls and in the master (reading the clock costs
+    /// a little on every call).
+    pub fn measure_time(mut self, on: bool) -> Self {
+        self.measure_time = on;
+        self
+    }
+
+    /// Sets the start value of a parameter or input `component.variable` for the following
+    /// runs, over the system's own binding.
+    pub fn set(mut self, path: &str, value: Value) -> Result<Self, ExecutionError> {
+        self.set_value(path, value)?;
+        Ok(self)
+    }
+
+    // The same settings on a simulation held by reference (a front end that keeps one between
+    // calls, say). Each leaves the simulation as it was when it fails.
+
+    /// See [`Simulation::algorithm`].
+    pub fn set_algorithm(&mut self, algorithm: Algorithm) {
+        self.execution.set_algorithm(algorithm);
+    }
+
+    /// See [`Simulation::gauss_seidel_order`].
+    pub fn set_gauss_seidel_order(
+        &mut self,
+        names: &[impl AsRef<str>],
+    ) -> Result<(), ExecutionError> {
         let all = self.execution.slave_names();
         let mut order = Vec::new();
         for name in names {
@@ -121,64 +190,53 @@ impl Simulation {
                 all.join(", ")
             )));
         }
-        Ok(self.algorithm(Algorithm::GaussSeidel(order)))
+        self.set_algorithm(Algorithm::GaussSeidel(order));
+        Ok(())
     }
 
-    /// The communication step, s.
-    pub fn step(mut self, step: f64) -> Result<Self, ExecutionError> {
-        self.execution.set_step_size(step)?;
-        Ok(self)
+    /// See [`Simulation::step`].
+    pub fn set_step(&mut self, step: f64) -> Result<(), ExecutionError> {
+        self.execution.set_step_size(step)
     }
 
-    /// The stop time, s. Without one, a run stops at the system's DefaultExperiment stopTime,
-    /// else at the scenario's end.
-    pub fn stop(mut self, stop: f64) -> Self {
+    /// See [`Simulation::stop`].
+    pub fn set_stop(&mut self, stop: f64) {
         self.stop = Some(stop);
-        self
     }
 
-    /// Reads an OSP scenario (JSON or YAML) and checks its events against the system.
-    pub fn scenario(mut self, path: impl AsRef<Path>) -> Result<Self, ExecutionError> {
-        let scenario = Scenario::from_path(path)?;
+    /// See [`Simulation::with_scenario`].
+    pub fn set_scenario(&mut self, scenario: Scenario) -> Result<(), ExecutionError> {
         let events = ScenarioEvents::new(scenario.clone(), &self.execution)?;
         self.scenario = Some((scenario, events));
-        Ok(self)
+        Ok(())
     }
 
-    /// Records these variables (`component.variable`) at every communication point.
-    pub fn record(mut self, paths: &[impl AsRef<str>]) -> Result<Self, ExecutionError> {
+    /// See [`Simulation::record`].
+    pub fn set_recorded(&mut self, paths: &[impl AsRef<str>]) -> Result<(), ExecutionError> {
         self.recorded = paths
             .iter()
             .map(|path| self.execution.probe(path.as_ref()))
             .collect::<Result<_, _>>()?;
-        Ok(self)
+        Ok(())
     }
 
-    /// Records every output of every component.
-    pub fn record_outputs(mut self) -> Result<Self, ExecutionError> {
+    /// Every output of every component, as `component.variable`, in the order of the
+    /// components and of their model descriptions.
+    pub fn output_paths(&self) -> Vec<String> {
         let mut paths = Vec::new();
         for name in self.execution.slave_names() {
             for variable in self.execution.output_names(name).unwrap_or_default() {
                 paths.push(format!("{name}.{variable}"));
             }
         }
-        self = self.record(&paths)?;
-        Ok(self)
+        paths
     }
 
-    /// Measures the time spent in each FMU's calls and in the master (reading the clock costs
-    /// a little on every call).
-    pub fn measure_time(mut self, on: bool) -> Self {
-        self.measure_time = on;
-        self
-    }
-
-    /// Sets the start value of a parameter or input `component.variable` for the following
-    /// runs, over the system's own binding.
-    pub fn set(mut self, path: &str, value: Value) -> Result<Self, ExecutionError> {
+    /// See [`Simulation::set`].
+    pub fn set_value(&mut self, path: &str, value: Value) -> Result<(), ExecutionError> {
         let binding = self.binding(path, value)?;
         self.set_start_value(binding);
-        Ok(self)
+        Ok(())
     }
 
     /// A start value for `component.variable`, checked against the variable.
