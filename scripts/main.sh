@@ -5,6 +5,7 @@
 #    the 24 runs at sea (sea states 3, 5 and 6 and a course change, five FMUs) in
 #    out/experiments/sea/, with sea-metrics.md; and the 48 sensor and wave-filter runs B7-1 to
 #    B7-4 in out/experiments/b7/, with b7-metrics.md and the figure cannot-tell-apart.png;
+#  - out/python/b6_2.png: B6-2 run from Python (examples/python/b6_2.py, the shipcosim wheel);
 #  - out/fig8/: the actuator experiment of Fig. 8, run by fmpy on the packed SteeringGear FMU;
 #  - out/manoeuvres/: IMO turning circles and 20/20 zig-zag of the Mariner FMU;
 #  - out/identification/: the ANFIS identifier trained from the checked-in data, Figs. 3-6;
@@ -20,6 +21,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cargo xtask package
+# The Python package, with the FMUs and the systems inside, into .venv; its example plots B6-2.
+bash scripts/python-wheel.sh
+mkdir -p out/python
+.venv/bin/python examples/python/b6_2.py out/python/b6_2.png
 
 out=out/fig8
 mkdir -p "$out"

@@ -12,6 +12,11 @@ cargo clippy --workspace --all-targets --quiet -- -D warnings
 echo "== pack the FMUs (release) and the experiments as .ssp archives"
 cargo xtask package
 cargo xtask ssp
+echo "== the Python package shipcosim (a PyO3 workspace of its own): fmt, clippy, wheel into .venv"
+cargo fmt --manifest-path python/Cargo.toml --check
+CARGO_TARGET_DIR="$PWD/target" PYO3_PYTHON="$PWD/.venv/bin/python" \
+  cargo clippy --manifest-path python/Cargo.toml --quiet -- -D warnings
+bash scripts/python-wheel.sh
 echo "== cargo test"
 # The C-ABI tests load the FMU shared libraries, which only `cargo build` writes; the master's
 # tests load the packed FMUs.
@@ -19,5 +24,5 @@ cargo build --workspace --quiet
 cargo test --workspace --quiet
 echo "== generated FMI call sequences under valgrind (memcheck)"
 bash scripts/fuzz-fmus.sh --valgrind
-echo "== the packed FMUs in fmpy and libcosim"
+echo "== the packed FMUs in fmpy and libcosim; the Python package, locally and on Dask"
 .venv/bin/python -m pytest -q -p no:cacheprovider tests/python

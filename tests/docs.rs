@@ -31,6 +31,7 @@ const CHAPTERS: &[&str] = &[
     "docs/robustness.md",
     "docs/identification.md",
     "docs/layout.md",
+    "docs/python.md",
 ];
 
 /// Top-level folders whose contents the build writes: paths under them are not checked.

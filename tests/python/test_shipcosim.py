@@ -14,6 +14,7 @@ import pandas
 import pytest
 
 import shipcosim
+import shipcosim.dask
 
 from conftest import ROOT
 
@@ -223,3 +224,23 @@ def test_the_local_sweep_equals_the_command_lines_csv(tmp_path):
         shipcosim.sweep(tmp_path / "nowhere.yaml")
     with pytest.raises(TypeError):
         shipcosim.sweep(42)
+
+
+def test_the_python_example_reproduces_b6_2(tmp_path):
+    import sys
+
+    out = tmp_path / "b6_2.png"
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "examples" / "python" / "b6_2.py"), str(out)],
+        capture_output=True, text=True,
+    )
+    assert done.returncode == 0, done.stderr
+    assert "overshoot 1.42 deg" in done.stdout and "max |c| 7.39 deg" in done.stdout, done.stdout
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and out.stat().st_size > 20_000
+
+
+def test_the_package_is_typed():
+    package = Path(shipcosim.__file__).parent
+    assert (package / "py.typed").is_file() and (package / "_shipcosim.pyi").is_file()
+    assert shipcosim.Simulation.load.__doc__ and "system structure" in shipcosim.Simulation.load.__doc__
+    assert shipcosim.sweep.__doc__ and shipcosim.dask.sweep.__doc__

@@ -1,0 +1,86 @@
+"""Times, side by side in one run, the Python package against the command line and the Dask
+sweep against the local one (medians of --repeat runs; the machine is stated by the caller):
+
+- a 10 h run of B6-2 (36,000 s, 360,000 steps of 0.1 s, recording ship.psi and writing the
+  CSV): `ship-cosim run` as a whole process, and shipcosim's load + run + to_csv in one
+  Python process;
+- sweeps/fault-grid.yaml (1000 scenarios of 300 s): shipcosim.sweep on 1 and 2 threads, and
+  shipcosim.dask.sweep on a LocalCluster of 1 and 2 worker processes (the cluster's start is
+  not timed).
+
+    .venv/bin/python scripts/bench_python.py [--repeat 3]
+"""
+
+import argparse
+import os
+import statistics
+import subprocess
+import tempfile
+import time
+from pathlib import Path
+
+import shipcosim
+import shipcosim.dask
+
+ROOT = Path(__file__).resolve().parents[1]
+B6_2 = ROOT / "experiments" / "b6-2"
+GRID = ROOT / "sweeps" / "fault-grid.yaml"
+CLI = ROOT / "target" / "release" / "ship-cosim"
+
+
+def median_time(repeat, work):
+    times = []
+    for _ in range(repeat):
+        started = time.perf_counter()
+        work()
+        times.append(time.perf_counter() - started)
+    return statistics.median(times)
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args()
+    out = Path(tempfile.mkdtemp())
+    rows = []
+
+    def cli_run():
+        subprocess.run(
+            [CLI, "run", B6_2, "--scenario", B6_2 / "scenario.json", "--stop", "36000",
+             "--variables", "ship.psi", "--output", out / "cli.csv"],
+            check=True, capture_output=True,
+        )
+
+    def python_run():
+        (shipcosim.Simulation.load(B6_2).scenario(B6_2 / "scenario.json").stop(36000.0)
+         .record(["ship.psi"]).run().to_csv(out / "python.csv"))
+
+    cli = median_time(args.repeat, cli_run)
+    python = median_time(args.repeat, python_run)
+    assert (out / "cli.csv").read_bytes() == (out / "python.csv").read_bytes()
+    rows.append(("10 h run of B6-2, `ship-cosim run` (whole process)", cli, ""))
+    rows.append(("10 h run of B6-2, shipcosim load + run + to_csv", python, f"{100 * (python / cli - 1):+.1f} % against the CLI"))
+
+    local = {jobs: median_time(args.repeat, lambda j=jobs: shipcosim.sweep(GRID, jobs=j)) for jobs in (1, 2)}
+    from distributed import Client, LocalCluster
+
+    dask = {}
+    for workers in (1, 2):
+        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, Client(cluster) as client:
+            shipcosim.dask.sweep(GRID, client, chunk_size=50)  # the workers load the system once
+            dask[workers] = median_time(args.repeat, lambda c=client: shipcosim.dask.sweep(GRID, c, chunk_size=50))
+    for jobs in (1, 2):
+        rows.append((f"sweep fault-grid.yaml (1000 x 300 s), shipcosim.sweep, {jobs} thread(s)", local[jobs], ""))
+    for workers in (1, 2):
+        note = f"{100 * (dask[workers] / local[workers] - 1):+.1f} % per scenario against the local sweep on {workers} thread(s)"
+        if workers == 2:
+            note += f"; {dask[1] / dask[2]:.2f} x faster than 1 worker"
+        rows.append((f"sweep fault-grid.yaml, shipcosim.dask.sweep, LocalCluster of {workers} worker(s)", dask[workers], note))
+    print(f"medians of {args.repeat} runs, {os.cpu_count()} cores")
+    print("| run | wall time (s) | against |\n|---|---|---|")
+    for name, seconds, note in rows:
+        print(f"| {name} | {seconds:.3f} | {note} |")
+
+
+if __name__ == "__main__":
+    main()
