@@ -150,7 +150,8 @@ def sweep(
         if grid.scenario is not None:
             scenario_rel = relative[Path(grid.scenario)]
         # A file the workers read is not sent with the grid, but a relocated grid ignores it.
-        bundle_future = client.scatter(bundle, broadcast=True, hash=False)
+        # In a list: a dict given to scatter would be taken as Dask keys and their data.
+        [bundle_future] = client.scatter([bundle], broadcast=True, hash=False)
     runner_key = hashlib.sha256(f"{system_digest}\n{files}\n{grid_path}\n{grid_text}".encode()).hexdigest()
     task_spec = {
         "runner_key": runner_key,
@@ -161,7 +162,7 @@ def sweep(
         "scenario_rel": scenario_rel,
         "keys": keys,
     }
-    spec_future = client.scatter(task_spec, broadcast=True, hash=False)
+    [spec_future] = client.scatter([task_spec], broadcast=True, hash=False)
     chunks = [list(range(start, min(start + chunk_size, count))) for start in range(0, count, chunk_size)]
     futures = client.map(
         _run_chunk,

@@ -75,7 +75,8 @@ def test_the_fmus_can_come_from_a_shared_path_too(client, tmp_path):
     spec = _small(tmp_path)
     base = FAULT_GRID.parent
     expected = shipcosim.sweep(spec, base=base)
-    for files in ("shared", "bytes"):
+    # Several sweeps on one client: each scatters its own files and settings.
+    for files in ("shared", "bytes", "bytes", "shared"):
         frame = shipcosim.dask.sweep(spec, client, chunk_size=5, base=base, files=files)
         _assert_equal_but_time(frame, expected)
     with pytest.raises(ValueError, match="chunk_size"):
