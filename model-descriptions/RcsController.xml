@@ -75,7 +75,7 @@
     </SimpleType>
   </TypeDefinitions>
   <LogCategories>
-    <Category name="logEvents" description="Compensator switched, saturation"/>
+    <Category name="logEvents" description="Compensator switched, saturation, rudder sensor fault detected"/>
     <Category name="logCalls" description="A trace of every FMI call"/>
     <Category name="logStatusWarning" description="Warnings (always reported)"/>
     <Category name="logStatusDiscard" description="Discarded steps (always reported)"/>
@@ -121,6 +121,15 @@
       <Real declaredType="AngularVelocity"/>
     </ScalarVariable>
     <ScalarVariable name="psi_wave_hat" valueReference="18" causality="output" variability="discrete" initial="calculated" description="The wave filter's estimate of the wave-frequency yaw in the measured heading (0 with the filter off)">
+      <Real declaredType="Angle"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor_fault" valueReference="1" causality="output" variability="discrete" initial="calculated" description="The rudder sensor check has detected a rudder sensor fault (latched until the check is switched off or the FMU reset); the compensator is then blocked and c leaks to 0. False with the check off">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="yaw_consistency" valueReference="19" causality="output" variability="discrete" initial="calculated" description="Consistency residual of the rudder sensor check: the yaw rate the measured rudder predicts through the Nomoto model (nomoto_gain, nomoto_time_constant, with the adapted trim) minus the measured yaw rate (r_lf with the wave filter on); positive when the measured rudder says more starboard turn than the ship shows. 0 with the check off">
+      <Real declaredType="AngularVelocity"/>
+    </ScalarVariable>
+    <ScalarVariable name="consistency_sum" valueReference="26" causality="output" variability="discrete" initial="calculated" description="The check's two-sided CUSUM statistic: the heading the ship fell behind (or ran ahead of) the measured rudder's prediction beyond check_allowance; a fault when it exceeds check_threshold. 0 with the check off">
       <Real declaredType="Angle"/>
     </ScalarVariable>
     <ScalarVariable name="compensator_on" valueReference="0" causality="parameter" variability="tunable" description="The paper's switch Compensator on/off">
@@ -210,6 +219,21 @@
     <ScalarVariable name="r_heading" valueReference="50" causality="parameter" variability="fixed" description="Kalman filter: variance of the heading measurement">
       <Real unit="rad2" start="1e-6" min="1e-15"/>
     </ScalarVariable>
+    <ScalarVariable name="sensor_check" valueReference="2" causality="parameter" variability="tunable" description="Beyond the paper: check the measured rudder against the ship's yaw response and block the compensator on a rudder sensor fault. Switching it starts the check afresh (no fault) at the next sample">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="check_threshold" valueReference="60" causality="parameter" variability="tunable" description="CUSUM threshold h of the rudder sensor check: the heading discrepancy, beyond the allowance, at which the sensor is declared faulty">
+      <Real declaredType="Angle" start="0.02617993877991494" min="1e-9"/>
+    </ScalarVariable>
+    <ScalarVariable name="check_allowance" valueReference="61" causality="parameter" variability="tunable" description="CUSUM allowance nu of the rudder sensor check: the yaw-rate discrepancy tolerated for ever (about half of nomoto_gain times the smallest bias to detect)">
+      <Real declaredType="AngularVelocity" start="0.0012" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trim_time" valueReference="62" causality="parameter" variability="tunable" description="Time constant of the rudder sensor check's trim adaptation (the rudder the ship needs against hull asymmetry, wind and drift) once armed">
+      <Real declaredType="Time" start="600.0" min="1e-3"/>
+    </ScalarVariable>
+    <ScalarVariable name="arming_time" valueReference="63" causality="parameter" variability="tunable" description="The rudder sensor check makes no decision for this long after it starts; its trim adapts with 4 nomoto_time_constant meanwhile">
+      <Real declaredType="Time" start="60.0" min="0.0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -222,6 +246,9 @@
       <Unknown index="11" dependencies=""/>
       <Unknown index="12" dependencies=""/>
       <Unknown index="13" dependencies=""/>
+      <Unknown index="14" dependencies=""/>
+      <Unknown index="15" dependencies=""/>
+      <Unknown index="16" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="5"/>
@@ -233,6 +260,9 @@
       <Unknown index="11"/>
       <Unknown index="12"/>
       <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

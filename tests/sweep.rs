@@ -147,7 +147,7 @@ fn bad_sweep_files_name_the_file_and_the_problem() {
             format!(
                 "system: {system}\nstop: 10\nmetrics: stormy\naxes:\n  - {{name: a, parameter: gear.f1, values: [1]}}\n"
             ),
-            "metrics \"stormy\": expected calm or sea",
+            "metrics \"stormy\": expected calm, sea or detection",
         ),
         (
             "sea-metric-in-calm.yaml",

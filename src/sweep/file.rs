@@ -226,9 +226,10 @@ impl Sweep {
         let metric_set = match raw.metrics.as_deref() {
             None | Some("calm") => MetricSet::Calm,
             Some("sea") => MetricSet::Sea,
+            Some("detection") => MetricSet::Detection,
             Some(other) => {
                 return Err(invalid(format!(
-                    "metrics \"{other}\": expected calm or sea"
+                    "metrics \"{other}\": expected calm, sea or detection"
                 )));
             }
         };

@@ -482,6 +482,7 @@ mod tests {
                     Ok(crate::sweep::Scores {
                         calm: metrics,
                         sea: None,
+                        detection: None,
                     })
                 };
                 Row {

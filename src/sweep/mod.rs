@@ -39,12 +39,14 @@
 //! resetting the FMUs (`fmi2Reset`) in between: loading (unzipping, `dlopen`) would otherwise
 //! cost more than a 300 s run. A run gives the same numbers on any thread and in any order.
 
+mod detection;
 mod file;
 mod heat_map;
 mod output;
 mod reduce;
 mod run;
 
+pub use detection::{DETECTION_VARIABLES, DetectionMetrics, DetectionSample};
 pub use heat_map::{CellCount, HeatMapTable, heat_map_table};
 pub use output::write_csv;
 pub use reduce::{Reduce, ReduceError, percentile};
@@ -179,6 +181,17 @@ pub const SEA_METRICS: [(&str, SeaMetricOf); 10] = [
     ("max_abs_cross_track_m", |m| m.max_abs_cross_track_m),
 ];
 
+/// Reads one detection metric of a run as a number.
+pub type DetectionMetricOf = fn(&DetectionMetrics) -> f64;
+
+/// The metrics of the rudder sensor check written for every scenario of a sweep with
+/// `metrics: detection`, after [`METRICS`] and [`SEA_METRICS`].
+pub const DETECTION_METRICS: [(&str, DetectionMetricOf); 3] = [
+    ("sensor_fault_detected", |m| m.detected),
+    ("sensor_fault_time_s", |m| m.detection_time_s.unwrap_or(f64::NAN)),
+    ("max_consistency_sum_deg", |m| m.max_consistency_sum_deg),
+];
+
 /// Which metrics score the runs of a sweep (`metrics:` in the sweep file).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum MetricSet {
@@ -188,16 +201,27 @@ pub enum MetricSet {
     /// [`METRICS`] and [`SEA_METRICS`]; the system must also have `ship.north` and
     /// `ship.east` (the Mariner's position) for the drift across the course.
     Sea,
+    /// [`METRICS`], [`SEA_METRICS`] and [`DETECTION_METRICS`]; the system must also have the
+    /// RcsController's rudder sensor check outputs [`DETECTION_VARIABLES`] as `rcs`.
+    Detection,
 }
 
 impl MetricSet {
     /// The metric columns, in the order of the CSV.
     pub fn names(self) -> Vec<&'static str> {
         let mut names: Vec<&'static str> = METRICS.iter().map(|(n, _)| *n).collect();
-        if self == MetricSet::Sea {
+        if self.at_sea() {
             names.extend(SEA_METRICS.iter().map(|(n, _)| *n));
         }
+        if self == MetricSet::Detection {
+            names.extend(DETECTION_METRICS.iter().map(|(n, _)| *n));
+        }
         names
+    }
+
+    /// With [`SEA_METRICS`] (and the ship's position).
+    pub fn at_sea(self) -> bool {
+        matches!(self, MetricSet::Sea | MetricSet::Detection)
     }
 
     fn has(self, name: &str) -> bool {
@@ -209,8 +233,10 @@ impl MetricSet {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scores {
     pub calm: Metrics,
-    /// With [`MetricSet::Sea`].
+    /// With [`MetricSet::Sea`] and [`MetricSet::Detection`].
     pub sea: Option<SeaMetrics>,
+    /// With [`MetricSet::Detection`].
+    pub detection: Option<DetectionMetrics>,
 }
 
 impl Scores {
@@ -219,6 +245,9 @@ impl Scores {
     pub fn value(&self, name: &str) -> Option<f64> {
         if let Some((_, of)) = METRICS.iter().find(|(n, _)| *n == name) {
             return Some(of(&self.calm));
+        }
+        if let Some((_, of)) = DETECTION_METRICS.iter().find(|(n, _)| *n == name) {
+            return self.detection.as_ref().map(of);
         }
         let sea = self.sea.as_ref()?;
         SEA_METRICS

@@ -1,6 +1,6 @@
 //! Running the scenarios of a sweep on a pool of threads, one loaded system per thread.
 
-use super::{MetricSet, Scores};
+use super::{DETECTION_VARIABLES, DetectionMetrics, DetectionSample, MetricSet, Scores};
 use super::{Sweep, SweepError};
 use crate::experiments::CLOSED_LOOP_VARIABLES;
 use closed_loop::{LoopSample, MetricOptions, Metrics, Position, SeaMetrics};
@@ -84,12 +84,15 @@ impl From<ExecutionError> for RunError {
 /// keeping a table of rows.
 struct LoopObserver {
     /// The probes of [`CLOSED_LOOP_VARIABLES`], in that order, then those of
-    /// [`POSITION_VARIABLES`] with [`MetricSet::Sea`].
+    /// [`POSITION_VARIABLES`] at sea, then those of [`DETECTION_VARIABLES`] with
+    /// [`MetricSet::Detection`].
     reader: ProbeReader,
     row: Vec<f64>,
     samples: Vec<LoopSample>,
     positions: Vec<Position>,
+    detection: Vec<DetectionSample>,
     points: usize,
+    at_sea: bool,
 }
 
 /// The ship's position, for the metrics at sea.
@@ -103,9 +106,18 @@ impl execution::Observer for LoopObserver {
             return Ok(());
         }
         self.reader.read(execution, &mut self.row)?;
-        let (closed_loop, position) = self.row.split_at(CLOSED_LOOP_VARIABLES.len());
+        let (closed_loop, rest) = self.row.split_at(CLOSED_LOOP_VARIABLES.len());
+        let (position, detection) =
+            rest.split_at(if self.at_sea { POSITION_VARIABLES.len() } else { 0 });
         if let [north, east] = *position {
             self.positions.push(Position { north, east });
+        }
+        if let [sensor_fault, consistency_sum] = *detection {
+            self.detection.push(DetectionSample {
+                t: time,
+                sensor_fault,
+                consistency_sum,
+            });
         }
         // The order of CLOSED_LOOP_VARIABLES.
         let [psi, psi_d, r, u, c, delta_c, delta, delta_hat, d] =
@@ -162,12 +174,22 @@ fn load(sweep: &Sweep) -> Result<(Simulation, Vec<Probe>), SweepError> {
             ))
         })?);
     }
-    if sweep.metrics == MetricSet::Sea {
+    if sweep.metrics.at_sea() {
         for variable in POSITION_VARIABLES {
             probes.push(simulation.probe(variable).map_err(|e| {
                 sweep.error(format!(
                     "metrics: sea scores the drift across the course from {}: {e}",
                     POSITION_VARIABLES.join(", ")
+                ))
+            })?);
+        }
+    }
+    if sweep.metrics == MetricSet::Detection {
+        for variable in DETECTION_VARIABLES {
+            probes.push(simulation.probe(variable).map_err(|e| {
+                sweep.error(format!(
+                    "metrics: detection reads the rudder sensor check from {}: {e}",
+                    DETECTION_VARIABLES.join(", ")
                 ))
             })?);
         }
@@ -218,13 +240,16 @@ impl<'a> Worker<'a> {
             self.simulation.set_start_value(binding.clone());
         }
         let points = (self.sweep.stop / self.sweep.step).ceil() as usize + 1;
-        let sea = self.sweep.metrics == MetricSet::Sea;
+        let sea = self.sweep.metrics.at_sea();
+        let detection = self.sweep.metrics == MetricSet::Detection;
         let mut observer = LoopObserver {
             reader: ProbeReader::new(self.probes.clone()),
             row: vec![0.0; self.probes.len()],
             samples: Vec::with_capacity(points),
             positions: Vec::with_capacity(if sea { points } else { 0 }),
+            detection: Vec::with_capacity(if detection { points } else { 0 }),
             points: 0,
+            at_sea: sea,
         };
         let run = self.simulation.run(&mut [&mut observer])?;
         if let Some(failure) = run.failure {
@@ -240,6 +265,7 @@ impl<'a> Worker<'a> {
         Ok(Scores {
             calm: Metrics::of(&observer.samples, course_change_deg, &options),
             sea: sea.then(|| SeaMetrics::of(&observer.samples, &observer.positions, &options)),
+            detection: detection.then(|| DetectionMetrics::of(&observer.detection)),
         })
     }
 }

@@ -204,6 +204,25 @@ impl Compensator {
         self.c_deg
     }
 
+    /// One sample while the compensator is blocked (a rudder sensor fault was detected, see
+    /// the `sensor_check` module): no increment, `c` decays with the leak time constant, or
+    /// drops to 0 at once when there is no leak. The residual is still recorded, so that C2
+    /// sees no spurious jump if the block is lifted. Returns `c(t)`, deg.
+    ///
+    /// The decay rather than a step: the `c` a wrong residual built is removed at the rate at
+    /// which the compensator forgets any transient residual, which the autopilot's integral
+    /// follows without a kick of the heading; the paper's pure laws have no such rate.
+    pub fn blocked(&mut self, params: &CompensatorParams, residual_deg: f64, ts: f64) -> f64 {
+        if residual_deg.is_finite() {
+            self.previous_residual_deg = Some(residual_deg);
+        }
+        self.c_deg = match params.leak_time_s {
+            Some(tau) if params.on => self.c_deg * (-ts / tau).exp(),
+            _ => 0.0,
+        };
+        self.c_deg
+    }
+
     /// The current compensation `c`, deg.
     #[must_use]
     pub fn c_deg(&self) -> f64 {

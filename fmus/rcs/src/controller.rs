@@ -10,6 +10,7 @@ use crate::compensator::{Compensator, CompensatorParams, CompensatorSample};
 use model_params::positive;
 
 use crate::error::RcsError;
+use crate::sensor_check::{NomotoModel, SensorCheck, SensorCheckParams};
 use crate::identifier::{ActuatorModel, check_identifier};
 use crate::wave_filter::{WaveEstimate, WaveFilter, WaveFilterKind, WaveFilterParams};
 
@@ -51,6 +52,9 @@ pub struct RcsConfig {
     pub scheme: ResidualScheme,
     /// The wave filter FC1 steers on (off by default).
     pub wave_filter: WaveFilterParams,
+    /// The rudder sensor consistency check (off by default), which predicts with the wave
+    /// filter's Nomoto model.
+    pub sensor_check: SensorCheckParams,
 }
 
 impl Default for RcsConfig {
@@ -61,6 +65,7 @@ impl Default for RcsConfig {
             compensator: CompensatorParams::default(),
             scheme: ResidualScheme::default(),
             wave_filter: WaveFilterParams::default(),
+            sensor_check: SensorCheckParams::default(),
         }
     }
 }
@@ -74,7 +79,8 @@ impl RcsConfig {
         positive("ts", self.ts)?;
         self.autopilot.validate()?;
         self.compensator.validate()?;
-        self.wave_filter.validate()
+        self.wave_filter.validate()?;
+        self.sensor_check.validate()
     }
 }
 
@@ -115,6 +121,13 @@ pub struct RcsOutputs {
     pub r_lf: f64,
     /// The wave filter's estimate of the wave yaw, rad (0 with the filter off).
     pub psi_wave_hat: f64,
+    /// The consistency residual of the rudder sensor check, rad/s: the yaw rate the measured
+    /// rudder predicts minus the one measured (0 with the check off).
+    pub yaw_consistency: f64,
+    /// The check's CUSUM statistic, rad (0 with the check off).
+    pub consistency_sum: f64,
+    /// The check has detected a rudder sensor fault (latched); the compensator is blocked.
+    pub sensor_fault: bool,
 }
 
 /// The reconfigurable control system as one sampled controller.
@@ -134,7 +147,9 @@ pub struct RcsOutputs {
 /// v(t)         = FC2(psi_d - psi_ref(t), r_ref(t))     ReferenceModel (reference ship then
 ///                                                       steps Ts with rudder delta_hat(t))
 ///              = u(t)                                  NoriegaWang
-/// c(t)         = C1 or C2 of d (see the compensator module), 0 when off
+/// fault(t)     = the rudder sensor check on delta_measured and r (or r_lf)  when on
+/// c(t)         = C1 or C2 of d (see the compensator module), 0 when off,
+///                leaked to 0 once fault(t) (see Compensator::blocked)
 /// delta_c(t)   = clamp(u(t) + c(t), ±hard_over)         held by the gear until the next sample
 /// ```
 ///
@@ -170,6 +185,9 @@ pub struct RcsController {
     /// Runs only while the configuration's wave filter is not off.
     #[serde(default)]
     wave_filter: WaveFilter,
+    /// Runs only while the configuration's check is on.
+    #[serde(default)]
+    sensor_check: SensorCheck,
 }
 
 /// The identifier state and, for the reference-model scheme, the reference ship.
@@ -201,6 +219,7 @@ impl RcsController {
             previous_command_deg: None,
             samples: 0,
             wave_filter: WaveFilter::new(),
+            sensor_check: SensorCheck::new(),
         })
     }
 
@@ -272,16 +291,36 @@ impl RcsController {
             Some(command) => command - delta_measured,
             None => 0.0,
         };
-        let c = self.compensator.update(
-            &self.config.compensator,
-            CompensatorSample {
-                residual_deg: d,
-                autopilot_command_deg: u,
-                gear_lag_deg: gear_lag,
-            },
-            ts,
-            hard_over,
-        );
+        // Off: no arithmetic added, the compensator runs exactly as without the check.
+        let check = self.config.sensor_check.on.then(|| {
+            let filter = &self.config.wave_filter;
+            self.sensor_check.sample(
+                &self.config.sensor_check,
+                NomotoModel {
+                    gain: filter.nomoto_gain,
+                    time_constant: filter.nomoto_time_constant,
+                },
+                ts,
+                inputs.delta_measured,
+                // At sea the gyro carries the wave yaw rate, which no rudder explains.
+                filtered.map_or(inputs.r, |e| e.r_lf),
+            )
+        });
+        let c = if check.is_some_and(|report| report.fault) {
+            self.compensator
+                .blocked(&self.config.compensator, d, ts)
+        } else {
+            self.compensator.update(
+                &self.config.compensator,
+                CompensatorSample {
+                    residual_deg: d,
+                    autopilot_command_deg: u,
+                    gear_lag_deg: gear_lag,
+                },
+                ts,
+                hard_over,
+            )
+        };
         let delta_c = (u + c).clamp(-hard_over, hard_over);
         self.previous_command_deg = Some(delta_c);
         lower.identifier.advance(delta_hat, model_input);
@@ -297,6 +336,9 @@ impl RcsController {
             psi_lf: filtered.map_or(inputs.psi, |e| e.psi_lf),
             r_lf: filtered.map_or(inputs.r, |e| e.r_lf),
             psi_wave_hat: filtered.map_or(0.0, |e| e.psi_wave),
+            yaw_consistency: check.map_or(0.0, |report| report.residual),
+            consistency_sum: check.map_or(0.0, |report| report.statistic),
+            sensor_fault: check.is_some_and(|report| report.fault),
         }
     }
 
@@ -330,6 +372,27 @@ impl RcsController {
         }
         self.config.wave_filter = params;
         Ok(())
+    }
+
+    /// Replaces the rudder sensor check's settings between samples. Switching it on or off
+    /// starts it afresh (not started, no fault) at the next sample; changing only its other
+    /// settings keeps its state.
+    ///
+    /// # Errors
+    /// Invalid settings; the old ones are kept.
+    pub fn set_sensor_check(&mut self, params: SensorCheckParams) -> Result<(), RcsError> {
+        params.validate()?;
+        if params.on != self.config.sensor_check.on {
+            self.sensor_check.reset();
+        }
+        self.config.sensor_check = params;
+        Ok(())
+    }
+
+    /// The rudder sensor check's state.
+    #[must_use]
+    pub fn sensor_check(&self) -> &SensorCheck {
+        &self.sensor_check
     }
 
     /// The wave filter's state.
@@ -392,6 +455,7 @@ impl RcsController {
         self.previous_command_deg = None;
         self.samples = 0;
         self.wave_filter.reset();
+        self.sensor_check.reset();
     }
 }
 

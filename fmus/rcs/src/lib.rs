@@ -15,6 +15,9 @@
 //! * [`wave_filter`]: beyond the paper, the wave filter (off by default, or Fossen and
 //!   Strand's passive observer, or a Kalman filter) whose low-frequency heading and yaw rate
 //!   FC1 then steers on ([`WaveFilter`], [`WaveFilterParams`]).
+//! * [`sensor_check`]: beyond the paper, a consistency check of the measured rudder against the
+//!   ship's yaw response (off by default) that tells a rudder sensor fault from an actuator
+//!   fault and then blocks the compensator ([`SensorCheck`], [`SensorCheckParams`]).
 //!
 //! The closed loop around the controller (the real steering gear and Mariner, the paper's runs
 //! as presets and the performance metrics, with the results of the paper's runs) is the
@@ -48,6 +51,7 @@ pub mod compensator;
 pub mod controller;
 mod error;
 pub mod identifier;
+pub mod sensor_check;
 pub mod wave_filter;
 
 pub use autopilot::{AutopilotParams, ControlSurface, FuzzyAutopilot, control_surface, wrap_deg};
@@ -58,4 +62,5 @@ pub use controller::{
 pub use error::RcsError;
 pub use identifier::ActuatorModel;
 pub use model_params::ParameterError;
+pub use sensor_check::{NomotoModel, SensorCheck, SensorCheckParams, SensorCheckReport};
 pub use wave_filter::{WaveEstimate, WaveFilter, WaveFilterKind, WaveFilterParams};

@@ -9,6 +9,11 @@
 //! `compensator` (1 = C1, 2 = C2), the gains `k1`, `k2`, the wave filter's kind `wave_filter`
 //! (1 = off, 2 = passive, 3 = Kalman) and its `wave_frequency` are tunable.
 //!
+//! **Rudder sensor check** (beyond the paper, see `rcs::sensor_check`): the tunable Boolean
+//! `sensor_check` switches it on, `check_threshold`, `check_allowance`, `trim_time` and
+//! `arming_time` set it; the outputs `sensor_fault` (latched), `yaw_consistency` (rad/s) and
+//! `consistency_sum` (rad) report it, and the onset of a fault is logged in `logEvents`.
+//!
 //! **Wave filter settings.** Before initialisation each setting is checked against its own
 //! range as it is set (the importer sets them one by one, in any order); the checks between
 //! settings (the notch deeper than `wave_damping`, gains that place the poles at
@@ -30,7 +35,7 @@
 use fmi2_export::{Events, Experiment, Fmu, InstantiationContext, ModelError, StepOutcome};
 use rcs::{
     CompensatorKind, RcsConfig, RcsController, RcsInputs, RcsOutputs, ResidualScheme,
-    WaveFilterKind, WaveFilterParams,
+    SensorCheckParams, WaveFilterKind, WaveFilterParams,
 };
 use serde::{Deserialize, Serialize};
 
@@ -84,6 +89,16 @@ impl RcsFmu {
         Ok(())
     }
 
+    /// Takes the sensor check's settings `params` if they are valid.
+    fn apply_sensor_check(&mut self, params: SensorCheckParams) -> Result<(), ModelError> {
+        match &mut self.controller {
+            Some(controller) => controller.set_sensor_check(params).map_err(model_error)?,
+            None => params.validate().map_err(model_error)?,
+        }
+        self.config.sensor_check = params;
+        Ok(())
+    }
+
     fn sample(&mut self, events: &mut Events, time: f64) {
         let Some(controller) = &mut self.controller else {
             return;
@@ -96,6 +111,17 @@ impl RcsFmu {
             && before.delta_c.abs() < hard_over
         {
             events.report(|| format!("t = {time}: rudder command at hard over"));
+        }
+        if events.enabled() && self.outputs.sensor_fault && !before.sensor_fault {
+            let outputs = self.outputs;
+            events.report(|| {
+                format!(
+                    "t = {time}: rudder sensor fault: the yaw response disagrees with the \
+                     measured rudder (consistency residual {:.3e} rad/s, CUSUM {:.4} rad); \
+                     the compensator is blocked",
+                    outputs.yaw_consistency, outputs.consistency_sum
+                )
+            });
         }
     }
 }
@@ -150,6 +176,12 @@ impl Fmu for RcsFmu {
             vr::psi_lf => self.outputs.psi_lf,
             vr::r_lf => self.outputs.r_lf,
             vr::psi_wave_hat => self.outputs.psi_wave_hat,
+            vr::yaw_consistency => self.outputs.yaw_consistency,
+            vr::consistency_sum => self.outputs.consistency_sum,
+            vr::check_threshold => self.config.sensor_check.threshold,
+            vr::check_allowance => self.config.sensor_check.allowance,
+            vr::trim_time => self.config.sensor_check.trim_time,
+            vr::arming_time => self.config.sensor_check.arming_time,
             vr::wave_frequency => w.wave_frequency,
             vr::wave_damping => w.wave_damping,
             vr::nomoto_gain => w.nomoto_gain,
@@ -199,6 +231,18 @@ impl Fmu for RcsFmu {
         if let Some(field) = field {
             *field = value;
             return self.apply_wave_filter(filter);
+        }
+        let mut check = self.config.sensor_check;
+        let field = match vr {
+            vr::check_threshold => Some(&mut check.threshold),
+            vr::check_allowance => Some(&mut check.allowance),
+            vr::trim_time => Some(&mut check.trim_time),
+            vr::arming_time => Some(&mut check.arming_time),
+            _ => None,
+        };
+        if let Some(field) = field {
+            *field = value;
+            return self.apply_sensor_check(check);
         }
         let a = &mut self.config.autopilot;
         let c = &mut self.config.compensator;
@@ -282,6 +326,8 @@ impl Fmu for RcsFmu {
     fn get_boolean(&self, vr: u32) -> Result<bool, ModelError> {
         match vr {
             vr::compensator_on => Ok(self.config.compensator.on),
+            vr::sensor_check => Ok(self.config.sensor_check.on),
+            vr::sensor_fault => Ok(self.outputs.sensor_fault),
             _ => Err(ModelError::new(format!("no Boolean variable {vr}"))),
         }
     }
@@ -292,6 +338,10 @@ impl Fmu for RcsFmu {
                 self.config.compensator.on = value;
                 self.apply_compensator()
             }
+            vr::sensor_check => self.apply_sensor_check(SensorCheckParams {
+                on: value,
+                ..self.config.sensor_check
+            }),
             _ => Err(ModelError::new(format!(
                 "no settable Boolean variable {vr}"
             ))),
