@@ -223,16 +223,16 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="check_threshold" valueReference="60" causality="parameter" variability="tunable" description="CUSUM threshold h of the rudder sensor check: the heading discrepancy, beyond the allowance, at which the sensor is declared faulty">
-      <Real declaredType="Angle" start="0.02617993877991494" min="1e-9"/>
+      <Real declaredType="Angle" start="0.08726646259971647" min="1e-9"/>
     </ScalarVariable>
     <ScalarVariable name="check_allowance" valueReference="61" causality="parameter" variability="tunable" description="CUSUM allowance nu of the rudder sensor check: the yaw-rate discrepancy tolerated for ever (about half of nomoto_gain times the smallest bias to detect)">
       <Real declaredType="AngularVelocity" start="0.0012" min="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="trim_time" valueReference="62" causality="parameter" variability="tunable" description="Time constant of the rudder sensor check's trim adaptation (the rudder the ship needs against hull asymmetry, wind and drift) once armed">
-      <Real declaredType="Time" start="600.0" min="1e-3"/>
+    <ScalarVariable name="trim_time" valueReference="62" causality="parameter" variability="tunable" description="Time constant of the rudder sensor check's trim adaptation (the rudder the ship needs against hull asymmetry, wind and drift); the trim is frozen while the CUSUM statistic is above 0">
+      <Real declaredType="Time" start="48.0" min="1e-3"/>
     </ScalarVariable>
-    <ScalarVariable name="arming_time" valueReference="63" causality="parameter" variability="tunable" description="The rudder sensor check makes no decision for this long after it starts; its trim adapts with 4 nomoto_time_constant meanwhile">
-      <Real declaredType="Time" start="60.0" min="0.0"/>
+    <ScalarVariable name="arming_time" valueReference="63" causality="parameter" variability="tunable" description="The rudder sensor check makes no decision for this long after it starts, while its trim settles (at sea the ship loses speed after the start and needs more rudder against the wind)">
+      <Real declaredType="Time" start="200.0" min="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

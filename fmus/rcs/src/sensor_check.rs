@@ -22,9 +22,9 @@
 //! ```text
 //! r^(k+1)  = a r^(k) + (1 - a) K (delta_m(k) + b^(k))      a = exp(-Ts/T): Nomoto, exact
 //! e(k)     = r^(k) - r_y(k)                                 the consistency residual, rad/s
-//! b^(k+1)  = b^(k) - (Ts / tau) e(k) / K                    trim adaptation
 //! g+(k)    = max(0, g+(k-1) + (e(k) - nu) Ts)               two-sided CUSUM, rad
-//! g-(k)    = max(0, g-(k-1) + (-e(k) - nu) Ts)
+//! g-(k)    = max(0, g-(k-1) + (-e(k) - nu) Ts)              (both 0 until armed)
+//! b^(k+1)  = b^(k) - (Ts / tau) e(k) / K                    trim, only while g+ = g- = 0
 //! fault    = max(g+, g-) > h                                latched
 //! ```
 //!
@@ -33,32 +33,37 @@
 //!   the wave filter off and the filter's `r_lf` with it on (at sea the gyro carries the
 //!   wave-frequency yaw rate, which no rudder explains).
 //! * **Sign:** `e > 0` when the measured rudder says the ship should turn to starboard faster
-//!   than it does: a positive rudder sensor bias drives `e` to `+K beta`.
+//!   than it does: a positive rudder sensor bias drives `e` toward `+K beta`.
 //! * **Trim `b^`**: the rudder offset the ship needs to hold `r = 0` (the hull's asymmetry, the
-//!   mean wind and wave drift), a rudder angle in rad, so that `r = K (delta + b)` holds in the
-//!   steady state. A constant bias of the sensor cannot be told from a trim: only a *change*
-//!   of the relation between rudder and yaw is detected. The trim is therefore adapted slowly,
-//!   with the time constant `tau` (`trim_time`), so that it follows the wind and the drift but
-//!   not a step fault within the detection time. The loop of the trim and the Nomoto lag has
-//!   the characteristic polynomial `T s^2 + s + 1/tau`: for `tau > 4 T` it is overdamped and
-//!   its slow pole is close to `1/tau`.
-//! * **Arming:** the check starts as on a steady course (`r^ = r_y`, `b^ = r_y/K - delta_m`)
-//!   and then, for the first `arming_time`, adapts the trim with the time constant `4 T`
-//!   (the fastest at which the trim loop is still critically damped) and makes no decision:
-//!   the first samples do not know the trim the ship will need, and at sea the wind and drift
-//!   ask for several degrees.
+//!   mean wind and wave drift, the drift angle), a rudder angle in rad, so that
+//!   `r = K (delta + b)` holds in the steady state. A constant bias of the sensor cannot be
+//!   told from a trim: only a *change* of the relation between rudder and yaw is detected. The
+//!   trim adapts with the time constant `tau` (`trim_time`); the loop of the trim and the
+//!   Nomoto lag has the characteristic polynomial `T s^2 + s + 1/tau` (relative damping
+//!   `sqrt(tau/T)/2`: 0.71 with the default 48 s). At sea the rudder the ship needs wanders by
+//!   degrees within minutes (gusts of a 20 m/s wind, the drift, the speed the ship loses in
+//!   waves), so the trim must be quick; a quick trim would learn a fault as fast, so it is
+//!   **frozen while the CUSUM statistic is above zero**, i.e. while evidence of a fault is being
+//!   gathered. In healthy running the statistic is zero most of the time and the trim follows.
+//! * **Arming:** the check starts as on a steady course (`r^ = r_y`, `b^ = r_y/K - delta_m`),
+//!   and makes no decision for the first `arming_time` while the trim settles: after a start
+//!   the ship needs a trim it has not found yet (at sea the speed drops from 15 kn to about
+//!   12.5 kn over the first minutes, and the rudder the wind asks for grows with it). Armed
+//!   early, the freeze would hold a trim that is still wrong and the statistic would run away.
 //! * **Decision: a CUSUM** (Page 1954). For a shift of the mean of a noisy signal, the CUSUM
 //!   with the allowance `nu` at half the shift to be detected is the detector with the
 //!   shortest worst-case delay for a given mean time between false alarms (Lorden 1971). Its
 //!   statistic is here an angle: the heading the ship has *not* turned although the measured
-//!   rudder said it would, beyond the allowance `nu`. A windowed threshold on `e` would either
-//!   need a long window (slow) or alarm on one gust; the CUSUM integrates a lasting
-//!   discrepancy and forgets short ones. A 3 deg bias gives `K beta = 2.8e-3 rad/s` on the
-//!   Mariner; the default allowance `nu = 1.2e-3 rad/s` sits a little under half of that, and
-//!   the threshold `h` sets the trade between the false-alarm rate and the delay.
+//!   rudder said it would, beyond the allowance. A windowed threshold on `e` would either need
+//!   a long window (slow) or alarm on one gust; the CUSUM integrates a lasting discrepancy and
+//!   forgets short ones. A 3 deg bias gives `K beta = 2.8e-3 rad/s` with the Mariner's
+//!   default model; the allowance `nu = 1.2e-3 rad/s` sits a little under half of that, and
+//!   the threshold `h = 5 deg` sets the trade between the false-alarm rate and the delay. The
+//!   defaults were chosen on sea state 5 (`experiments/sea-ss5`, Kalman filter, wave seeds 101
+//!   to 120, a +3 deg bias or offset at 300 s), over a grid of `tau`, `nu`, `h` and the arming
+//!   time; the figures on seeds 1 to 100 are in the FMU documentation.
 //! * **Latched:** a detected fault stays until the controller is reset or the check is
-//!   switched off; the sensor does not heal by itself, and the trim adaptation would otherwise
-//!   eventually take the bias for a trim and clear the flag.
+//!   switched off; the sensor does not heal by itself.
 //!
 //! # What it can and cannot tell apart
 //!
@@ -89,10 +94,9 @@ pub struct SensorCheckParams {
     /// CUSUM allowance `nu`, rad/s: the yaw-rate discrepancy that is tolerated for ever
     /// (model error, gusts).
     pub allowance: f64,
-    /// Time constant `tau` of the trim adaptation after arming, s.
+    /// Time constant `tau` of the trim adaptation, s.
     pub trim_time: f64,
-    /// No decision before this time after the check started, s; the trim adapts fast during
-    /// it.
+    /// No decision before this time after the check started, s (the trim adapts meanwhile).
     pub arming_time: f64,
 }
 
@@ -100,10 +104,10 @@ impl Default for SensorCheckParams {
     fn default() -> Self {
         Self {
             on: false,
-            threshold: 1.5_f64.to_radians(),
+            threshold: 5.0_f64.to_radians(),
             allowance: 1.2e-3,
-            trim_time: 600.0,
-            arming_time: 60.0,
+            trim_time: 48.0,
+            arming_time: 200.0,
         }
     }
 }
@@ -224,12 +228,10 @@ impl SensorCheck {
                 state.fault = true;
             }
         }
-        let tau = if armed {
-            params.trim_time
-        } else {
-            4.0 * time_constant
-        };
-        state.trim -= ts / tau * residual / gain;
+        // The trim must not learn the fault while the statistic gathers the evidence of it.
+        if state.upper.max(state.lower) == 0.0 {
+            state.trim -= ts / params.trim_time * residual / gain;
+        }
         let a = (-ts / time_constant).exp();
         state.predicted_yaw_rate =
             a * state.predicted_yaw_rate + (1.0 - a) * gain * (delta_m + state.trim);
@@ -260,6 +262,14 @@ mod tests {
         }
     }
 
+    /// Armed well before the faults of [`detection_time`] at 100 s.
+    fn armed_at_60_s() -> SensorCheckParams {
+        SensorCheckParams {
+            arming_time: 60.0,
+            ..on()
+        }
+    }
+
     /// A first-order Nomoto ship (the check's own model, so that only the fault breaks the
     /// consistency), steered by a proportional rudder on the yaw rate around a trim of
     /// -1.1 deg; `sensor_bias` and `rudder_offset` step in at 100 s. Returns the time of
@@ -279,7 +289,7 @@ mod tests {
                 (0.0, 0.0)
             };
             let rudder = rudder_command + offset;
-            let report = check.sample(&on(), MODEL, TS, rudder + bias, r);
+            let report = check.sample(&armed_at_60_s(), MODEL, TS, rudder + bias, r);
             if report.fault {
                 return Some(t);
             }
@@ -291,12 +301,15 @@ mod tests {
     }
 
     #[test]
-    fn a_sensor_bias_step_is_detected_within_a_minute_and_a_rudder_offset_is_not() {
+    fn a_sensor_bias_step_is_detected_within_two_minutes_and_a_rudder_offset_is_not() {
+        // The closed form: e rises to K beta = 2.8e-3 rad/s with the lag T, and the statistic
+        // then grows at K beta - nu = 1.6e-3 rad/s to h = 5 deg: about 55 s after a lag of
+        // about 20 s.
         let beta = 3_f64.to_radians();
         let bias = detection_time(beta, 0.0, 600.0).expect("the bias is detected");
-        assert!((100.0..160.0).contains(&bias), "detected at {bias} s");
+        assert!((150.0..200.0).contains(&bias), "detected at {bias} s");
         let negative = detection_time(-beta, 0.0, 600.0).expect("a negative bias too");
-        assert!((100.0..160.0).contains(&negative), "detected at {negative} s");
+        assert!((150.0..200.0).contains(&negative), "detected at {negative} s");
         assert_eq!(detection_time(0.0, beta, 600.0), None);
         assert_eq!(detection_time(0.0, 0.0, 600.0), None);
     }
@@ -312,8 +325,7 @@ mod tests {
             ..on()
         };
         check.sample(&params, MODEL, TS, 0.0, 0.0);
-        // The arming adaptation (tau = 4 T) is slow against the 5 T the lag needs, so compare
-        // with the closed form of the lag and the adaptation together within 10 %.
+        // No trim adaptation to speak of (tau = 1e9 s): the residual is the Nomoto lag alone.
         let beta = 2_f64.to_radians();
         let mut last = 0.0;
         for _ in 0..(MODEL.time_constant / TS) as usize {
@@ -321,7 +333,7 @@ mod tests {
         }
         let lag_only = MODEL.gain * beta * (1.0 - (-1.0_f64).exp());
         assert!(last > 0.0);
-        assert!((last - lag_only).abs() < 0.1 * lag_only, "{last} vs {lag_only}");
+        assert!((last - lag_only).abs() < 0.01 * lag_only, "{last} vs {lag_only}");
     }
 
     #[test]
