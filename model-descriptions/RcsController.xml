@@ -186,8 +186,8 @@
     <ScalarVariable name="wave_filter" valueReference="2" causality="parameter" variability="tunable" description="Wave filter FC1 steers on: 1 = off (the measurements), 2 = passive observer, 3 = Kalman filter. Switching starts the new filter at the next sample from the measurements">
       <Enumeration declaredType="WaveFilterType" start="1" min="1" max="3"/>
     </ScalarVariable>
-    <ScalarVariable name="wave_frequency" valueReference="40" causality="parameter" variability="tunable" description="Centre w0 of the filter's wave model: the encounter frequency of the wave spectrum's peak (default: sea state 5, T0 = 9.7 s, met at 15 kn with the waves 45 deg on the bow). A change keeps the filter's state">
-      <Real declaredType="AngularFrequency" start="0.88" min="1e-3"/>
+    <ScalarVariable name="wave_frequency" valueReference="40" causality="parameter" variability="tunable" description="Centre w0 of the filter's wave model: the encounter frequency of the wave spectrum's peak (default: sea state 5, T0 = 9.7 s, met at 15 kn with the waves 45 deg on the bow). A change keeps the filter's state. At least 0.2 rad/s, so that with the other settings at their defaults every value in range gives the passive observer valid gains">
+      <Real declaredType="AngularFrequency" start="0.88" min="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="wave_damping" valueReference="41" causality="parameter" variability="fixed" description="Relative damping lambda of the filter's wave model h(s) = s/(s^2 + 2 lambda w0 s + w0^2)">
       <Real start="0.1" min="1e-6"/>

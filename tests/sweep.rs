@@ -610,3 +610,69 @@ fn a_sea_sweep_scores_the_runs_at_sea_and_calm_water_has_no_drift() {
     let table = sweep::heat_map_table(&grid, &grid.heat_maps[0], &rows).unwrap();
     assert_eq!(table.values[0][1], rough.rms_heading_error_deg);
 }
+
+#[test]
+fn a_detection_sweep_adds_the_rudder_sensor_check_and_keeps_the_sea_columns_bit_for_bit() {
+    packed_fmus_exist();
+    let dir = scratch("detection");
+    // The sea-ss5 system with the sea calmed: a rudder sensor bias and a rudder offset of
+    // +3 deg at 100 s, the check armed at 60 s.
+    let grid = |metrics: &str, name: &str| {
+        let text = format!(
+            "system: {}\nstop: 300\nmetrics: {metrics}\n\
+             set: {{sea.Hs: 0, sea.wind_speed: 0, sea.current_speed: 0, rcs.sensor_check: true, \
+             rcs.arming_time: 60}}\naxes:\n\
+             \x20 - name: case\n\
+             \x20   levels:\n\
+             \x20     - {{label: bias, set: {{sensors.delta_bias_step: 0.05235987755982989, sensors.delta_bias_step_t: 100}}}}\n\
+             \x20     - {{label: offset, set: {{gear.rudder_offset: 0.05235987755982989, gear.t_offset: 100}}}}\n",
+            experiment("sea-ss5", "SystemStructure.ssd")
+        );
+        Sweep::from_path(write_sweep(&dir, name, &text)).unwrap()
+    };
+    let detection = grid("detection", "detection.yaml");
+    let rows = sweep::run(&detection, 2, |_| {}).unwrap();
+    let scores = |row: &Row| row.outcome.as_ref().unwrap().clone();
+    let (bias, offset) = (scores(&rows[0]), scores(&rows[1]));
+    let flagged = bias.detection.clone().unwrap();
+    assert_eq!(flagged.detected, 1.0);
+    let time = flagged.detection_time_s.unwrap();
+    assert!((150.0..260.0).contains(&time), "{time}");
+    assert!(flagged.max_consistency_sum_deg > 5.0, "{flagged:?}");
+    let kept = offset.detection.clone().unwrap();
+    assert_eq!((kept.detected, kept.detection_time_s), (0.0, None));
+    assert!(kept.max_consistency_sum_deg < 5.0, "{kept:?}");
+    assert_eq!(
+        bias.value("sensor_fault_time_s").map(f64::to_bits),
+        Some(time.to_bits())
+    );
+    assert!(offset.value("sensor_fault_time_s").unwrap().is_nan());
+
+    // The same runs scored with metrics: sea have the same calm and sea metrics, bit for bit,
+    // and no detection columns.
+    let sea = grid("sea", "sea.yaml");
+    let sea_rows = sweep::run(&sea, 1, |_| {}).unwrap();
+    for (with, without) in rows.iter().zip(&sea_rows) {
+        let (with, without) = (scores(with), scores(without));
+        for name in sea.metrics.names() {
+            assert_eq!(
+                with.value(name).map(f64::to_bits),
+                without.value(name).map(f64::to_bits),
+                "{name}"
+            );
+        }
+        assert_eq!(without.detection, None);
+        assert_eq!(without.value("sensor_fault_detected"), None);
+    }
+    // The CSV has the detection columns after the sea ones.
+    let csv = dir.join("sweep.csv");
+    sweep::write_csv(&detection, &rows, &csv).unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(
+        text.lines().next().unwrap().contains(
+            "max_abs_cross_track_m,sensor_fault_detected,sensor_fault_time_s,max_consistency_sum_deg,run_seconds"
+        ),
+        "{text}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

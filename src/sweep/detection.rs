@@ -27,10 +27,7 @@ pub struct DetectionSample {
 impl DetectionMetrics {
     /// The metrics of the points of one run (none: nothing detected, statistic 0).
     pub fn of(samples: &[DetectionSample]) -> DetectionMetrics {
-        let detection_time_s = samples
-            .iter()
-            .find(|s| s.sensor_fault > 0.5)
-            .map(|s| s.t);
+        let detection_time_s = samples.iter().find(|s| s.sensor_fault > 0.5).map(|s| s.t);
         DetectionMetrics {
             detected: if detection_time_s.is_some() { 1.0 } else { 0.0 },
             detection_time_s,

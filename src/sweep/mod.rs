@@ -188,7 +188,9 @@ pub type DetectionMetricOf = fn(&DetectionMetrics) -> f64;
 /// `metrics: detection`, after [`METRICS`] and [`SEA_METRICS`].
 pub const DETECTION_METRICS: [(&str, DetectionMetricOf); 3] = [
     ("sensor_fault_detected", |m| m.detected),
-    ("sensor_fault_time_s", |m| m.detection_time_s.unwrap_or(f64::NAN)),
+    ("sensor_fault_time_s", |m| {
+        m.detection_time_s.unwrap_or(f64::NAN)
+    }),
     ("max_consistency_sum_deg", |m| m.max_consistency_sum_deg),
 ];
 

@@ -107,8 +107,11 @@ impl execution::Observer for LoopObserver {
         }
         self.reader.read(execution, &mut self.row)?;
         let (closed_loop, rest) = self.row.split_at(CLOSED_LOOP_VARIABLES.len());
-        let (position, detection) =
-            rest.split_at(if self.at_sea { POSITION_VARIABLES.len() } else { 0 });
+        let (position, detection) = rest.split_at(if self.at_sea {
+            POSITION_VARIABLES.len()
+        } else {
+            0
+        });
         if let [north, east] = *position {
             self.positions.push(Position { north, east });
         }

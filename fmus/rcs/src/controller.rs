@@ -10,8 +10,8 @@ use crate::compensator::{Compensator, CompensatorParams, CompensatorSample};
 use model_params::positive;
 
 use crate::error::RcsError;
-use crate::sensor_check::{NomotoModel, SensorCheck, SensorCheckParams};
 use crate::identifier::{ActuatorModel, check_identifier};
+use crate::sensor_check::{NomotoModel, SensorCheck, SensorCheckParams};
 use crate::wave_filter::{WaveEstimate, WaveFilter, WaveFilterKind, WaveFilterParams};
 
 /// Sample time the shipped identifier was trained at, s.
@@ -307,8 +307,7 @@ impl RcsController {
             )
         });
         let c = if check.is_some_and(|report| report.fault) {
-            self.compensator
-                .blocked(&self.config.compensator, d, ts)
+            self.compensator.blocked(&self.config.compensator, d, ts)
         } else {
             self.compensator.update(
                 &self.config.compensator,

@@ -309,7 +309,10 @@ mod tests {
         let bias = detection_time(beta, 0.0, 600.0).expect("the bias is detected");
         assert!((150.0..200.0).contains(&bias), "detected at {bias} s");
         let negative = detection_time(-beta, 0.0, 600.0).expect("a negative bias too");
-        assert!((150.0..200.0).contains(&negative), "detected at {negative} s");
+        assert!(
+            (150.0..200.0).contains(&negative),
+            "detected at {negative} s"
+        );
         assert_eq!(detection_time(0.0, beta, 600.0), None);
         assert_eq!(detection_time(0.0, 0.0, 600.0), None);
     }
@@ -333,7 +336,10 @@ mod tests {
         }
         let lag_only = MODEL.gain * beta * (1.0 - (-1.0_f64).exp());
         assert!(last > 0.0);
-        assert!((last - lag_only).abs() < 0.01 * lag_only, "{last} vs {lag_only}");
+        assert!(
+            (last - lag_only).abs() < 0.01 * lag_only,
+            "{last} vs {lag_only}"
+        );
     }
 
     #[test]
