@@ -75,7 +75,7 @@
     </SimpleType>
   </TypeDefinitions>
   <LogCategories>
-    <Category name="logEvents" description="Compensator switched, saturation"/>
+    <Category name="logEvents" description="Compensator switched, saturation, rudder sensor fault detected"/>
     <Category name="logCalls" description="A trace of every FMI call"/>
     <Category name="logStatusWarning" description="Warnings (always reported)"/>
     <Category name="logStatusDiscard" description="Discarded steps (always reported)"/>
@@ -121,6 +121,15 @@
       <Real declaredType="AngularVelocity"/>
     </ScalarVariable>
     <ScalarVariable name="psi_wave_hat" valueReference="18" causality="output" variability="discrete" initial="calculated" description="The wave filter's estimate of the wave-frequency yaw in the measured heading (0 with the filter off)">
+      <Real declaredType="Angle"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor_fault" valueReference="1" causality="output" variability="discrete" initial="calculated" description="The rudder sensor check has detected a rudder sensor fault (latched until the check is switched off or the FMU reset); the compensator is then blocked and c leaks to 0. False with the check off">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="yaw_consistency" valueReference="19" causality="output" variability="discrete" initial="calculated" description="Consistency residual of the rudder sensor check: the yaw rate the measured rudder predicts through the Nomoto model (nomoto_gain, nomoto_time_constant, with the adapted trim) minus the measured yaw rate (r_lf with the wave filter on); positive when the measured rudder says more starboard turn than the ship shows. 0 with the check off">
+      <Real declaredType="AngularVelocity"/>
+    </ScalarVariable>
+    <ScalarVariable name="consistency_sum" valueReference="26" causality="output" variability="discrete" initial="calculated" description="The check's two-sided CUSUM statistic: the heading the ship fell behind (or ran ahead of) the measured rudder's prediction beyond check_allowance; a fault when it exceeds check_threshold. 0 with the check off">
       <Real declaredType="Angle"/>
     </ScalarVariable>
     <ScalarVariable name="compensator_on" valueReference="0" causality="parameter" variability="tunable" description="The paper's switch Compensator on/off">
@@ -177,8 +186,8 @@
     <ScalarVariable name="wave_filter" valueReference="2" causality="parameter" variability="tunable" description="Wave filter FC1 steers on: 1 = off (the measurements), 2 = passive observer, 3 = Kalman filter. Switching starts the new filter at the next sample from the measurements">
       <Enumeration declaredType="WaveFilterType" start="1" min="1" max="3"/>
     </ScalarVariable>
-    <ScalarVariable name="wave_frequency" valueReference="40" causality="parameter" variability="tunable" description="Centre w0 of the filter's wave model: the encounter frequency of the wave spectrum's peak (default: sea state 5, T0 = 9.7 s, met at 15 kn with the waves 45 deg on the bow). A change keeps the filter's state">
-      <Real declaredType="AngularFrequency" start="0.88" min="1e-3"/>
+    <ScalarVariable name="wave_frequency" valueReference="40" causality="parameter" variability="tunable" description="Centre w0 of the filter's wave model: the encounter frequency of the wave spectrum's peak (default: sea state 5, T0 = 9.7 s, met at 15 kn with the waves 45 deg on the bow). A change keeps the filter's state. At least 0.2 rad/s, so that with the other settings at their defaults every value in range gives the passive observer valid gains">
+      <Real declaredType="AngularFrequency" start="0.88" min="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="wave_damping" valueReference="41" causality="parameter" variability="fixed" description="Relative damping lambda of the filter's wave model h(s) = s/(s^2 + 2 lambda w0 s + w0^2)">
       <Real start="0.1" min="1e-6"/>
@@ -210,6 +219,21 @@
     <ScalarVariable name="r_heading" valueReference="50" causality="parameter" variability="fixed" description="Kalman filter: variance of the heading measurement">
       <Real unit="rad2" start="1e-6" min="1e-15"/>
     </ScalarVariable>
+    <ScalarVariable name="sensor_check" valueReference="2" causality="parameter" variability="tunable" description="Beyond the paper: check the measured rudder against the ship's yaw response and block the compensator on a rudder sensor fault. Switching it starts the check afresh (no fault) at the next sample">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="check_threshold" valueReference="60" causality="parameter" variability="tunable" description="CUSUM threshold h of the rudder sensor check: the heading discrepancy, beyond the allowance, at which the sensor is declared faulty">
+      <Real declaredType="Angle" start="0.08726646259971647" min="1e-9"/>
+    </ScalarVariable>
+    <ScalarVariable name="check_allowance" valueReference="61" causality="parameter" variability="tunable" description="CUSUM allowance nu of the rudder sensor check: the yaw-rate discrepancy tolerated for ever (about half of nomoto_gain times the smallest bias to detect)">
+      <Real declaredType="AngularVelocity" start="0.0012" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trim_time" valueReference="62" causality="parameter" variability="tunable" description="Time constant of the rudder sensor check's trim adaptation (the rudder the ship needs against hull asymmetry, wind and drift); the trim is frozen while the CUSUM statistic is above 0">
+      <Real declaredType="Time" start="48.0" min="1e-3"/>
+    </ScalarVariable>
+    <ScalarVariable name="arming_time" valueReference="63" causality="parameter" variability="tunable" description="The rudder sensor check makes no decision for this long after it starts, while its trim settles (at sea the ship loses speed after the start and needs more rudder against the wind)">
+      <Real declaredType="Time" start="200.0" min="0.0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -222,6 +246,9 @@
       <Unknown index="11" dependencies=""/>
       <Unknown index="12" dependencies=""/>
       <Unknown index="13" dependencies=""/>
+      <Unknown index="14" dependencies=""/>
+      <Unknown index="15" dependencies=""/>
+      <Unknown index="16" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="5"/>
@@ -233,6 +260,9 @@
       <Unknown index="11"/>
       <Unknown index="12"/>
       <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
