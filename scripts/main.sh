@@ -3,7 +3,7 @@
 #  - out/experiments/: Fig. 8, A1-1, B6-1, B6-2 and B6-3 through the three FMUs coupled by the
 #    Rust master (SSPs and scenarios in experiments/): CSVs, plots, metrics, report.html; and
 #    the 24 runs at sea (sea states 3, 5 and 6 and a course change, five FMUs) in
-#    out/experiments/sea/, with sea-metrics.md; and the 48 sensor and wave-filter runs B7-1 to
+#    out/experiments/sea/, with sea-metrics.md; and the 50 sensor and wave-filter runs B7-1 to
 #    B7-4 in out/experiments/b7/, with b7-metrics.md and the figure cannot-tell-apart.png;
 #  - out/fig8/: the actuator experiment of Fig. 8, run by fmpy on the packed SteeringGear FMU;
 #  - out/manoeuvres/: IMO turning circles and 20/20 zig-zag of the Mariner FMU;
@@ -15,7 +15,8 @@
 #    cores): sweep.csv and the heat maps of the RMS heading error and max |c| over Hs and the
 #    wave direction, by the mean and the 95th percentile over the seeds;
 #  - out/sea-residual/: what the two residual schemes read at sea (sweeps/sea-residual.yaml);
-#  - out/wave-filter/: the wave filter over seeds, sea states and tunings (sweeps/wave-filter.yaml).
+#  - out/wave-filter/: the wave filter over seeds, sea states and tunings (sweeps/wave-filter.yaml);
+#  - out/detection/: the rudder sensor check over 100 seeds at sea (sweeps/detection.yaml).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -39,4 +40,5 @@ cargo run --quiet --release -- sweep sweeps/fault-grid.yaml --out out/sweep
 cargo run --quiet --release -- sweep sweeps/sea-states.yaml --out out/sea-states
 cargo run --quiet --release -- sweep sweeps/sea-residual.yaml --out out/sea-residual
 cargo run --quiet --release -- sweep sweeps/wave-filter.yaml --out out/wave-filter
+cargo run --quiet --release -- sweep sweeps/detection.yaml --out out/detection
 echo "main: results in out/"

@@ -202,6 +202,14 @@ fn the_b7_runs_measure_what_the_residual_and_the_wave_filter_do() {
     for id in ["b7-1-nw-bias", "b7-1-nw-offset"] {
         assert!((calm(id).late_mean_d_deg - 3.0).abs() < 0.2, "{id}");
     }
+    // The rudder sensor check tells them apart: it blocks C1 on the bias (c leaks back to 0)
+    // and leaves the compensation of the real offset.
+    let (bias, offset) = (
+        calm("b7-1-nw-bias-c1-check"),
+        calm("b7-1-nw-offset-c1-check"),
+    );
+    assert!(bias.late_mean_c_deg.abs() < 0.05, "{bias:?}");
+    assert!(offset.late_mean_c_deg < -2.0, "{offset:?}");
     // The paper's plain C1 on the reference-model residual winds up to its bound for a sensor
     // bias: it "compensates" a healthy gear.
     assert!((calm("b7-1-bias-c1-plain").late_mean_c_deg + 10.0).abs() < 1e-9);

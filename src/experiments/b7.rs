@@ -5,7 +5,8 @@
 //!   beside its actuator twin, a rudder offset of +3 deg (a tiller slipped on the stock), with
 //!   the compensator off, C1 or C2; under the paper's reference-model residual (Fig. 10) with
 //!   the kit's anti-windup guards, under the same residual with C1 as the paper writes it (no
-//!   guards), and under Noriega and Wang's residual (Fig. 9) with that plain C1.
+//!   guards), and under Noriega and Wang's residual (Fig. 9) with that plain C1, without and
+//!   with the rudder sensor check that blocks the compensator.
 //! - **B7-2**, calm water: a 30 deg course change ordered at t = 80 s, the gyrocompass frozen
 //!   at t = 100 s, in the middle of the turn; beside the same turn with healthy sensors.
 //! - **B7-3**, sea state 5 (`experiments/sea-ss5`), healthy gear: the wave filter off, the
@@ -81,6 +82,7 @@ const SEA_TURN: &str = "sea-ss5-turn";
 const REFERENCE: &str = "reference model (Fig. 10)";
 const REFERENCE_PLAIN: &str = "reference model (Fig. 10), plain C1";
 const NORIEGA_WANG_PLAIN: &str = "Noriega-Wang (Fig. 9), plain C1";
+const NORIEGA_WANG_CHECK: &str = "Noriega-Wang (Fig. 9), plain C1, sensor check";
 const BIAS: &str = "rudder sensor bias +3 deg";
 const OFFSET: &str = "rudder offset +3 deg";
 
@@ -172,7 +174,7 @@ const fn calm_b6(id: &'static str, compensator: &'static str, wave_filter: &'sta
 }
 
 /// Every B7 run.
-pub const B7_RUNS: [B7Run; 48] = [
+pub const B7_RUNS: [B7Run; 50] = [
     calm("b7-1-bias", CALM, "b7-1-bias", BIAS, REFERENCE, "off"),
     calm("b7-1-bias-c1", CALM, "b7-1-bias-c1", BIAS, REFERENCE, "C1"),
     calm("b7-1-bias-c2", CALM, "b7-1-bias-c2", BIAS, REFERENCE, "C2"),
@@ -239,6 +241,22 @@ pub const B7_RUNS: [B7Run; 48] = [
         "b7-1-offset-c1-plain",
         OFFSET,
         NORIEGA_WANG_PLAIN,
+        "C1",
+    ),
+    calm(
+        "b7-1-nw-bias-c1-check",
+        CALM_NORIEGA_WANG,
+        "b7-1-bias-c1-plain-check",
+        BIAS,
+        NORIEGA_WANG_CHECK,
+        "C1",
+    ),
+    calm(
+        "b7-1-nw-offset-c1-check",
+        CALM_NORIEGA_WANG,
+        "b7-1-offset-c1-plain-check",
+        OFFSET,
+        NORIEGA_WANG_CHECK,
         "C1",
     ),
     B7Run {
