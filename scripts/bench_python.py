@@ -3,7 +3,7 @@ sweep against the local one (medians of --repeat runs; the machine is stated by 
 
 - a 10 h run of B6-2 (36,000 s, 360,000 steps of 0.1 s, recording ship.psi and writing the
   CSV): `ship-cosim run` as a whole process, and shipcosim's load + run + to_csv in one
-  Python process;
+  Python process, interleaved, at least 5 of each;
 - sweeps/fault-grid.yaml (1000 scenarios of 300 s): shipcosim.sweep on 1 and 2 threads, and
   shipcosim.dask.sweep on a LocalCluster of 1 and 2 worker processes (the cluster's start is
   not timed).
@@ -55,8 +55,12 @@ def main():
         (shipcosim.Simulation.load(B6_2).scenario(B6_2 / "scenario.json").stop(36000.0)
          .record(["ship.psi"]).run().to_csv(out / "python.csv"))
 
-    cli = median_time(args.repeat, cli_run)
-    python = median_time(args.repeat, python_run)
+    # Interleaved, so that both see the same state of the machine.
+    cli_times, python_times = [], []
+    for _ in range(max(args.repeat, 5)):
+        cli_times.append(median_time(1, cli_run))
+        python_times.append(median_time(1, python_run))
+    cli, python = statistics.median(cli_times), statistics.median(python_times)
     assert (out / "cli.csv").read_bytes() == (out / "python.csv").read_bytes()
     rows.append(("10 h run of B6-2, `ship-cosim run` (whole process)", cli, ""))
     rows.append(("10 h run of B6-2, shipcosim load + run + to_csv", python, f"{100 * (python / cli - 1):+.1f} % against the CLI"))

@@ -9,6 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use ship_cosim::sweep::{self, MetricSet};
 use std::path::PathBuf;
+use std::sync::Arc;
 
 /// The results of one run: `time` and one column per recorded variable (SI units), each a
 /// NumPy `float64` array made once from the recording.
@@ -17,7 +18,7 @@ pub struct Results {
     /// Column 0 is the time.
     columns: Vec<Py<PyArray1<f64>>>,
     names: Vec<String>,
-    series: TimeSeries,
+    series: Arc<TimeSeries>,
     /// The scenario events that fired: (time, what).
     fired: Vec<(f64, String)>,
     end_time: f64,
@@ -25,26 +26,32 @@ pub struct Results {
     seconds: f64,
 }
 
+/// The columns of a recording (made on the engine thread, without the GIL).
+pub fn columns_of(series: &TimeSeries) -> Vec<Vec<f64>> {
+    (0..series.names.len())
+        .map(|k| series.rows.iter().map(|row| row[k]).collect())
+        .collect()
+}
+
 impl Results {
     pub fn new(
         py: Python<'_>,
         series: TimeSeries,
+        columns: Vec<Vec<f64>>,
         fired: Vec<(f64, String)>,
         end_time: f64,
         steps: u64,
         seconds: f64,
     ) -> Results {
-        let columns = (0..series.names.len())
-            .map(|k| {
-                let column: Vec<f64> = series.rows.iter().map(|row| row[k]).collect();
-                // One move of the whole column into the array: no per-sample object.
-                PyArray1::from_vec(py, column).unbind()
-            })
+        // One move of each whole column into its array: no copy, no per-sample object.
+        let columns = columns
+            .into_iter()
+            .map(|column| PyArray1::from_vec(py, column).unbind())
             .collect();
         Results {
             columns,
             names: series.names.clone(),
-            series,
+            series: Arc::new(series),
             fired,
             end_time,
             steps,
@@ -113,7 +120,7 @@ impl Results {
     /// Writes the results as CSV in fmpy's format (a quoted header, `time` first), the same
     /// bytes `ship-cosim run --output` writes.
     fn to_csv(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
-        let series = self.series.clone();
+        let series = Arc::clone(&self.series);
         py.detach(move || series.write(&path))
             .map_err(|e| Failure::new(Kind::Simulation, crate::errors::chain(&e)).into())
     }
@@ -122,10 +129,20 @@ impl Results {
     /// calm water always, and those at sea when `sea` is true (they need `ship.north` and
     /// `ship.east` recorded). The run must have recorded the closed-loop variables
     /// (`ship.psi`, `rcs.psi_d`, `ship.r`, `rcs.u`, `rcs.c`, `rcs.delta_c`, `gear.delta`,
-    /// `rcs.delta_hat`, `rcs.d`).
-    #[pyo3(signature = (sea = false))]
-    fn metrics<'py>(&self, py: Python<'py>, sea: bool) -> PyResult<Bound<'py, PyDict>> {
-        let set = if sea { MetricSet::Sea } else { MetricSet::Calm };
+    /// `rcs.delta_hat`, `rcs.d`). With `detection` true, also those of the rudder sensor
+    /// check (which need `rcs.sensor_fault` and `rcs.consistency_sum`, and imply `sea`).
+    #[pyo3(signature = (sea = false, detection = false))]
+    fn metrics<'py>(
+        &self,
+        py: Python<'py>,
+        sea: bool,
+        detection: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let set = match (sea, detection) {
+            (_, true) => MetricSet::Detection,
+            (true, false) => MetricSet::Sea,
+            (false, false) => MetricSet::Calm,
+        };
         let scores = sweep::scores_of_series(&self.series, set)
             .map_err(|e| Failure::new(Kind::Value, crate::errors::chain(&e)))?;
         let dict = PyDict::new(py);

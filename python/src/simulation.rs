@@ -23,6 +23,7 @@ struct State {
 /// What a run hands back across the thread: plain data.
 struct Outcome {
     series: cosim::timeseries::TimeSeries,
+    columns: Vec<Vec<f64>>,
     fired: Vec<(f64, String)>,
     end_time: f64,
     steps: u64,
@@ -268,6 +269,7 @@ impl Simulation {
             }
             let run = state.simulation.run(&mut []).map_err(Failure::from)?;
             Ok(Outcome {
+                columns: crate::results::columns_of(&run.recording),
                 series: run.recording,
                 fired: run.fired,
                 end_time: run.end_time,
@@ -289,6 +291,7 @@ impl Simulation {
         let results = Results::new(
             py,
             outcome.series,
+            outcome.columns,
             outcome.fired,
             outcome.end_time,
             outcome.steps,

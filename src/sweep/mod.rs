@@ -261,8 +261,10 @@ impl Scores {
 
 /// The scores of a recorded run, as a sweep scores its scenarios: the closed-loop metrics
 /// (the course change is the set point at the controller's first sample) and, with
-/// [`MetricSet::Sea`], those at sea. The series must hold the closed-loop variables
-/// ([`crate::experiments::CLOSED_LOOP_VARIABLES`]), and `ship.north` and `ship.east` at sea.
+/// [`MetricSet::Sea`], those at sea, with [`MetricSet::Detection`] those of the rudder sensor
+/// check too. The series must hold the closed-loop variables
+/// ([`crate::experiments::CLOSED_LOOP_VARIABLES`]), `ship.north` and `ship.east` at sea, and
+/// [`DETECTION_VARIABLES`] for the detection.
 ///
 /// # Errors
 /// A variable the metrics need is not in the series, or the series has no point after the
@@ -284,9 +286,32 @@ pub fn scores_of_series(
     let calm = crate::experiments::metrics(series, course_change_deg)?;
     let sea = match metrics {
         MetricSet::Calm => None,
-        MetricSet::Sea => Some(crate::experiments::sea::sea_metrics(series)?),
+        MetricSet::Sea | MetricSet::Detection => {
+            Some(crate::experiments::sea::sea_metrics(series)?)
+        }
     };
-    Ok(Scores { calm, sea })
+    let detection = match metrics {
+        MetricSet::Detection => {
+            let [flag, sum] = DETECTION_VARIABLES.map(|name| series.require(name, "the results"));
+            let (flag, sum) = (flag?, sum?);
+            let time = series.time();
+            // From the first point after the start, as the sweep reads them.
+            let samples: Vec<DetectionSample> = (1..time.len())
+                .map(|k| DetectionSample {
+                    t: time[k],
+                    sensor_fault: flag[k],
+                    consistency_sum: sum[k],
+                })
+                .collect();
+            Some(DetectionMetrics::of(&samples))
+        }
+        MetricSet::Calm | MetricSet::Sea => None,
+    };
+    Ok(Scores {
+        calm,
+        sea,
+        detection,
+    })
 }
 
 impl Sweep {

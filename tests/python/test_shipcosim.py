@@ -244,3 +244,15 @@ def test_the_package_is_typed():
     assert (package / "py.typed").is_file() and (package / "_shipcosim.pyi").is_file()
     assert shipcosim.Simulation.load.__doc__ and "system structure" in shipcosim.Simulation.load.__doc__
     assert shipcosim.sweep.__doc__ and shipcosim.dask.sweep.__doc__
+
+
+def test_the_metrics_of_the_rudder_sensor_check():
+    record = CLOSED_LOOP + ["ship.north", "ship.east", "rcs.sensor_fault", "rcs.consistency_sum"]
+    experiment = shipcosim.experiment("b7-calm-nw")
+    flagged = {}
+    for case in ("bias", "offset"):
+        results = experiment.simulation(f"b7-1-{case}-c1-plain-check").record(record).run()
+        metrics = results.metrics(detection=True)
+        assert set(metrics) >= {"rms_heading_error_deg", "sensor_fault_detected", "sensor_fault_time_s"}
+        flagged[case] = metrics["sensor_fault_detected"]
+    assert flagged == {"bias": 1.0, "offset": 0.0}
