@@ -8,8 +8,11 @@ cd "$(dirname "$0")/.."
 
 # libclang-dev: bindgen of the `fmi` and `fmi-sys` crates; libfontconfig1-dev and a font: the
 # plots; binutils: nm for the exported-symbol check; python3-venv: the virtual environment;
-# valgrind: the memory check of the generated FMI call sequences.
-packages=(libclang-dev pkg-config libfontconfig1-dev fonts-dejavu-core binutils python3-venv valgrind)
+# valgrind: the memory check of the generated FMI call sequences; chromium: the studio's
+# browser test (driven by playwright-core, which downloads no browser); nodejs and npm, where
+# no Node.js is installed: the studio page's build and its browser test.
+packages=(libclang-dev pkg-config libfontconfig1-dev fonts-dejavu-core binutils python3-venv valgrind chromium)
+command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")

@@ -5,6 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 
+echo "== the studio's page: the committed build (src/studio/web/dist) is that of its sources"
+bash scripts/studio-web.sh --check
 echo "== cargo fmt --check"
 cargo fmt --all --check
 echo "== cargo clippy (warnings are errors)"
@@ -26,3 +28,12 @@ echo "== generated FMI call sequences under valgrind (memcheck)"
 bash scripts/fuzz-fmus.sh --valgrind
 echo "== the packed FMUs in fmpy and libcosim; the Python package, locally and on Dask"
 .venv/bin/python -m pytest -q -p no:cacheprovider tests/python
+echo "== the studio in a real browser (Debian's chromium, playwright-core)"
+cargo build --release --quiet --bin ship-cosim
+bash scripts/studio-browser-test.sh
+echo "== the studio's real-time pacing over ten minutes, alone on the machine (log: out/studio/pacing.log)"
+# Last and alone: it measures how the studio keeps time, not how busy the other checks keep
+# the two cores (with both cores loaded by a build, a point was seen 65 ms late). In release,
+# as the binary users run is built.
+mkdir -p out/studio
+cargo test --release --quiet --test studio_pacing -- --ignored --nocapture 2>&1 | tee out/studio/pacing.log

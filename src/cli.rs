@@ -63,6 +63,26 @@ pub enum Command {
     /// ANFIS identification of the healthy steering gear (paper Section 3).
     #[command(subcommand)]
     Anfis(AnfisCommand),
+    /// Serve the studio: run a system live in the browser, inject faults by hand, save them
+    /// as a scenario that `run` replays bit for bit.
+    Studio(StudioArgs),
+}
+
+#[derive(Args)]
+pub struct StudioArgs {
+    /// A system (.ssd, .ssp, folder), or a folder whose systems the page offers.
+    #[arg(default_value = "experiments")]
+    pub system: PathBuf,
+    /// The TCP port (0: any free one; the URL printed tells which).
+    #[arg(long, default_value_t = 8080)]
+    pub port: u16,
+    /// The address to listen on. Anything but loopback makes the studio reachable from other
+    /// machines, and it says so.
+    #[arg(long, default_value = "127.0.0.1")]
+    pub bind: std::net::IpAddr,
+    /// At most this many sessions (browser tabs) at once.
+    #[arg(long, default_value_t = 8)]
+    pub max_sessions: usize,
 }
 
 /// A choice of the experiments to run.

@@ -78,18 +78,11 @@ fn row(variable: &ScalarVariable, description: &ModelDescription) -> [String; 8]
     };
     let (start, min, max) = match &variable.value {
         VariableValue::Real(real) => {
-            let declared = real
-                .declared_type
-                .as_deref()
-                .and_then(|name| description.declared_type(name));
             let shown = |value: Option<f64>| {
                 value.map_or(String::new(), |v| real_text(v, variable, description))
             };
-            (
-                shown(real.start),
-                shown(real.min.or(declared.and_then(|d| d.min))),
-                shown(real.max.or(declared.and_then(|d| d.max))),
-            )
+            let (min, max) = variable.real_range(description);
+            (shown(real.start), shown(min), shown(max))
         }
         VariableValue::Integer(integer) => {
             let items = description.enumeration_items(variable).unwrap_or_default();
@@ -138,17 +131,7 @@ fn real_text(value: f64, variable: &ScalarVariable, description: &ModelDescripti
         Some(unit) => format!("{} {unit}", number(value)),
         None => number(value),
     };
-    let display = variable.display_unit(description).and_then(|name| {
-        description
-            .unit_definitions
-            .units
-            .iter()
-            .find(|u| Some(u.name.as_str()) == unit)?
-            .display_units
-            .iter()
-            .find(|d| d.name == name)
-    });
-    match display {
+    match variable.display_unit_definition(description) {
         // FMI 2.0: value in the display unit = factor * value in the unit + offset.
         Some(display) => format!(
             "{si} ({} {})",

@@ -7,4 +7,6 @@ pub mod experiments;
 pub mod identification;
 pub mod inspect;
 pub mod plot;
+#[cfg(feature = "studio")]
+pub mod studio;
 pub mod sweep;

@@ -33,6 +33,7 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Run(args) => run_system(&args),
         Command::Inspect { path } => inspect(&path),
+        Command::Studio(args) => studio(&args),
         Command::Sweep {
             spec,
             jobs,
@@ -521,6 +522,22 @@ fn plot_series(series: &cosim::timeseries::TimeSeries, path: &std::path::Path) -
     create_parent(path)?;
     ship_cosim::plot::stacked(path, "co-simulation results", "time (s)", &panels)?;
     Ok(())
+}
+
+#[cfg(feature = "studio")]
+fn studio(args: &ship_cosim::cli::StudioArgs) -> Result<()> {
+    let mut options = ship_cosim::studio::Options::new(&args.system);
+    options.port = args.port;
+    options.bind = args.bind;
+    options.max_sessions = args.max_sessions.max(1);
+    // For work on the page: serve it from its build folder instead of the binary.
+    options.assets = std::env::var_os("SHIP_COSIM_STUDIO_ASSETS").map(Into::into);
+    ship_cosim::studio::run(options)
+}
+
+#[cfg(not(feature = "studio"))]
+fn studio(_: &ship_cosim::cli::StudioArgs) -> Result<()> {
+    anyhow::bail!("this ship-cosim was built without the studio (the cargo feature `studio`)")
 }
 
 fn inspect(path: &std::path::Path) -> Result<()> {

@@ -32,6 +32,7 @@ const CHAPTERS: &[&str] = &[
     "docs/identification.md",
     "docs/layout.md",
     "docs/python.md",
+    "docs/studio.md",
 ];
 
 /// Top-level folders whose contents the build writes: paths under them are not checked.

@@ -107,7 +107,9 @@ impl From<&ExecutionError> for Failure {
             | E::Order(_)
             | E::NotSettable { .. }
             | E::Value { .. } => Kind::Value,
-            E::NoStopTime => Kind::Simulation,
+            // A live run's events (the studio's), and results that could not be written.
+            E::EventInThePast { .. } => Kind::Scenario,
+            E::NoStopTime | E::Finished(_) | E::Results(_) => Kind::Simulation,
         };
         Failure::new(kind, chain(error))
     }

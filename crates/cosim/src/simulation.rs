@@ -303,10 +303,10 @@ impl Simulation {
         Ok(())
     }
 
-    /// Initialises the system and runs it to the stop time, the recorder and `observers`
-    /// seeing every communication point. A failure before the first step is an error; a
-    /// failure later ends the run, which keeps what was recorded up to it.
-    pub fn run(&mut self, observers: &mut [&mut dyn Observer]) -> Result<Run, ExecutionError> {
+    /// Checks the stop time, resets the FMUs if they have run, tells them the stop time of
+    /// this run (not the system's default experiment) and initialises them with the start
+    /// values. Returns the stop time.
+    fn initialize_run(&mut self) -> Result<f64, ExecutionError> {
         let stop = self.stop_time().ok_or(ExecutionError::NoStopTime)?;
         let start = self.execution.start_time();
         if !(stop.is_finite() && stop > start) {
@@ -316,11 +316,18 @@ impl Simulation {
             self.reset()?;
         }
         self.used = true;
-        let started = std::time::Instant::now();
-        // The FMUs are told the stop time of this run, not the system's default experiment.
         self.execution.set_stop_time(Some(stop));
         let bindings: Vec<Binding> = merged(&self.system_bindings, &self.overrides);
         self.execution.initialize(&bindings)?;
+        Ok(stop)
+    }
+
+    /// Initialises the system and runs it to the stop time, the recorder and `observers`
+    /// seeing every communication point. A failure before the first step is an error; a
+    /// failure later ends the run, which keeps what was recorded up to it.
+    pub fn run(&mut self, observers: &mut [&mut dyn Observer]) -> Result<Run, ExecutionError> {
+        let started = std::time::Instant::now();
+        let stop = self.initialize_run()?;
         if self.measure_time {
             self.execution.measure_time();
         }
@@ -347,6 +354,100 @@ impl Simulation {
             timings: self.execution.timings().cloned(),
             seconds: started.elapsed().as_secs_f64(),
         })
+    }
+}
+
+/// A run advanced a step at a time by a live front end, with events added as it goes. Its
+/// communication points, the events' firing and what they change are those of
+/// [`Simulation::run`] with a scenario holding the same events, so that such a scenario
+/// replays a live run bit for bit.
+pub struct LiveRun {
+    events: ScenarioEvents,
+    stop: f64,
+    steps: u64,
+}
+
+impl LiveRun {
+    /// The stop time of the run, s.
+    pub fn stop_time(&self) -> f64 {
+        self.stop
+    }
+
+    /// The events of the run so far (the simulation's scenario's and those added), in the
+    /// order they fire.
+    pub fn events(&self) -> &[execution::TimedEvent] {
+        self.events.events()
+    }
+
+    /// What fired so far: (time, description).
+    pub fn fired(&self) -> &[(f64, String)] {
+        &self.events.fired
+    }
+}
+
+impl Simulation {
+    /// Initialises the system as [`Simulation::run`] does and shows the start point to the
+    /// observers; [`Simulation::advance`] then steps it. A simulation that has run is reset
+    /// first.
+    pub fn start_live(
+        &mut self,
+        observers: &mut [&mut dyn Observer],
+    ) -> Result<LiveRun, ExecutionError> {
+        let stop = self.initialize_run()?;
+        // As `execution::run` counts them, so that the last point is the same.
+        let steps = self.execution.steps_to(stop);
+        self.execution.plan_steps(steps);
+        let events = match &self.scenario {
+            Some((_, events)) => events.restarted(),
+            None => ScenarioEvents::from_events(Vec::new()),
+        };
+        let time = self.execution.time();
+        for observer in observers.iter_mut() {
+            observer.observe(time, &mut self.execution)?;
+        }
+        Ok(LiveRun {
+            events,
+            stop,
+            steps,
+        })
+    }
+
+    /// One communication step of a live run (its events first), shown to the observers.
+    /// Returns whether the run has steps left.
+    pub fn advance(
+        &mut self,
+        live: &mut LiveRun,
+        observers: &mut [&mut dyn Observer],
+    ) -> Result<bool, ExecutionError> {
+        if self.execution.steps_done() >= live.steps {
+            return Err(ExecutionError::Finished(live.stop));
+        }
+        self.execution.step(Some(&mut live.events))?;
+        let time = self.execution.time();
+        for observer in observers.iter_mut() {
+            observer.observe(time, &mut self.execution)?;
+        }
+        Ok(self.execution.steps_done() < live.steps)
+    }
+
+    /// Adds the events of a scenario to a live run, checked against the system as a
+    /// scenario file's are; none may come before the current time. They fire at the first
+    /// communication point at or after their time, as in a file.
+    pub fn add_live_events(
+        &mut self,
+        live: &mut LiveRun,
+        scenario: Scenario,
+    ) -> Result<(), ExecutionError> {
+        if self.execution.steps_done() >= live.steps {
+            return Err(ExecutionError::Finished(live.stop));
+        }
+        let added = ScenarioEvents::new(scenario, &self.execution)?;
+        live.events.insert(added, self.execution.time())
+    }
+
+    /// The current communication point, s.
+    pub fn time(&self) -> f64 {
+        self.execution.time()
     }
 }
 

@@ -139,22 +139,34 @@ pub fn write_rows<'a>(
     };
     let file = std::fs::File::create(path).map_err(io)?;
     let mut out = std::io::BufWriter::new(file);
-    let header: Vec<String> = names.iter().map(|n| format!("\"{n}\"")).collect();
-    writeln!(out, "{}", header.join(",")).map_err(io)?;
-    // Shortest round-trip digits (ryu), written straight into the buffer: at 10^5 rows and
-    // more, formatting is a noticeable share of a run.
+    write_header(&mut out, names).map_err(io)?;
     let mut digits = ryu::Buffer::new();
     for row in rows {
-        for (column, value) in row.iter().enumerate() {
-            if column > 0 {
-                out.write_all(b",").map_err(io)?;
-            }
-            out.write_all(digits.format(*value).as_bytes())
-                .map_err(io)?;
-        }
-        out.write_all(b"\n").map_err(io)?;
+        write_row(&mut out, &mut digits, row).map_err(io)?;
     }
     out.flush().map_err(io)
+}
+
+/// The header line of fmpy's CSV: the names, quoted.
+pub fn write_header(out: &mut impl Write, names: &[String]) -> std::io::Result<()> {
+    let header: Vec<String> = names.iter().map(|n| format!("\"{n}\"")).collect();
+    writeln!(out, "{}", header.join(","))
+}
+
+/// One row of fmpy's CSV. Shortest round-trip digits (ryu), written straight into the
+/// buffer: at 10^5 rows and more, formatting is a noticeable share of a run.
+pub fn write_row(
+    out: &mut impl Write,
+    digits: &mut ryu::Buffer,
+    row: &[f64],
+) -> std::io::Result<()> {
+    for (column, value) in row.iter().enumerate() {
+        if column > 0 {
+            out.write_all(b",")?;
+        }
+        out.write_all(digits.format(*value).as_bytes())?;
+    }
+    out.write_all(b"\n")
 }
 
 #[cfg(test)]

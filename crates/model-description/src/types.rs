@@ -439,6 +439,38 @@ impl ScalarVariable {
                 .and_then(|t| t.display_unit.as_deref())
         })
     }
+
+    /// The definition (factor and offset) of a Real variable's display unit, from the unit
+    /// definitions of its unit.
+    pub fn display_unit_definition<'a>(
+        &'a self,
+        description: &'a ModelDescription,
+    ) -> Option<&'a DisplayUnit> {
+        let (unit, display) = (self.unit(description)?, self.display_unit(description)?);
+        description
+            .unit_definitions
+            .units
+            .iter()
+            .find(|u| u.name == unit)?
+            .display_units
+            .iter()
+            .find(|d| d.name == display)
+    }
+
+    /// The min and max of a Real variable: its own, else those of its declared type.
+    pub fn real_range(&self, description: &ModelDescription) -> (Option<f64>, Option<f64>) {
+        let VariableValue::Real(real) = &self.value else {
+            return (None, None);
+        };
+        let declared = real
+            .declared_type
+            .as_deref()
+            .and_then(|name| description.declared_type(name));
+        (
+            real.min.or(declared.and_then(|d| d.min)),
+            real.max.or(declared.and_then(|d| d.max)),
+        )
+    }
 }
 
 impl ModelDescription {

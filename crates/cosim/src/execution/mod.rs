@@ -17,7 +17,7 @@ mod transfer;
 pub use algorithm::Algorithm;
 pub use load::conform;
 pub use modifiers::{Manipulator, Modifier, ScenarioEvents, TimedEvent};
-pub use observers::{Observer, Probe, ProbeReader, Recorder};
+pub use observers::{CsvRecorder, Observer, Probe, ProbeReader, Recorder};
 pub use timing::Timings;
 
 use crate::scenario::{ScenarioError, ScenarioErrors};
@@ -77,6 +77,12 @@ pub enum ExecutionError {
         path: String,
         source: model_description::CoercionError,
     },
+    #[error(transparent)]
+    Results(#[from] crate::timeseries::ResultsError),
+    #[error("an event at t = {event} s comes before the current time {now} s")]
+    EventInThePast { event: f64, now: f64 },
+    #[error("the run has reached its stop time {0} s")]
+    Finished(f64),
 }
 
 /// A start value bound by the system structure, set before initialisation.
@@ -163,6 +169,19 @@ impl Execution {
         } else {
             self.start + n * self.step
         }
+    }
+
+    /// The communication steps from the start time to `stop` (the last one may end past it
+    /// by less than a step; 1e-9 of a step is taken for rounding, not a step more).
+    pub fn steps_to(&self, stop: f64) -> u64 {
+        ((stop - self.start_time()) / self.step_size() - 1e-9)
+            .ceil()
+            .max(0.0) as u64
+    }
+
+    /// Plans a run of `steps` steps from the current point (for [`Execution::remaining_steps`]).
+    pub fn plan_steps(&mut self, steps: u64) {
+        self.planned_steps = Some(self.steps_done + steps);
     }
 
     /// Steps left in the current [`run`], if one is under way.
@@ -339,9 +358,7 @@ pub fn run(
     observers: &mut [&mut dyn Observer],
     mut progress: impl FnMut(f64),
 ) -> RunOutcome {
-    let steps = ((stop - execution.start_time()) / execution.step_size() - 1e-9)
-        .ceil()
-        .max(0.0) as u64;
+    let steps = execution.steps_to(stop);
     execution.planned_steps = Some(execution.steps_done() + steps);
     let observe = |execution: &mut Execution,
                    observers: &mut [&mut dyn Observer]|

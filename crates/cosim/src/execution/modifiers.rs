@@ -215,6 +215,29 @@ impl ScenarioEvents {
     }
 }
 
+impl ScenarioEvents {
+    /// Adds events to those still to fire, none before `now` (a live run's current time):
+    /// each after the events of the same time already there, as a file's later line would be.
+    pub fn insert(&mut self, added: ScenarioEvents, now: f64) -> Result<(), ExecutionError> {
+        if let Some(early) = added.events.iter().find(|e| e.time < now - 1e-9) {
+            return Err(ExecutionError::EventInThePast {
+                event: early.time,
+                now,
+            });
+        }
+        for event in added.events {
+            let at = self.next + self.events[self.next..].partition_point(|e| e.time <= event.time);
+            self.events.insert(at, event);
+        }
+        Ok(())
+    }
+
+    /// The events, fired or not, in the order they fire.
+    pub fn events(&self) -> &[TimedEvent] {
+        &self.events
+    }
+}
+
 impl Manipulator for ScenarioEvents {
     fn manipulate(&mut self, time: f64, execution: &mut Execution) -> Result<(), ExecutionError> {
         while let Some(event) = self.events.get(self.next) {

@@ -4,8 +4,9 @@
 
 use super::{Execution, ExecutionError};
 use crate::slave::VariableRef;
-use crate::timeseries::{ResultsError, TimeSeries, write_rows};
+use crate::timeseries::{ResultsError, TimeSeries, write_header, write_row, write_rows};
 use model_description::ValueKind;
+use std::io::Write;
 use std::path::Path;
 
 /// Sees every communication point (after initialisation and after every step).
@@ -153,5 +154,100 @@ impl Observer for Recorder {
             self.values.truncate(start);
         }
         read
+    }
+}
+
+/// Records chosen variables at every communication point straight into fmpy's CSV, holding one
+/// row in memory, so that a live run of any length keeps its memory flat. The bytes are those
+/// [`Recorder::write`] writes for the same points. Past `limit` bytes it stops writing (the
+/// run goes on) and says so through [`CsvRecorder::full_at`].
+pub struct CsvRecorder<W: Write> {
+    reader: ProbeReader,
+    row: Vec<f64>,
+    line: Vec<u8>,
+    digits: ryu::Buffer,
+    out: W,
+    written: u64,
+    limit: u64,
+    full_at: Option<f64>,
+    origin: String,
+}
+
+impl<W: Write> CsvRecorder<W> {
+    /// Writes the header at once; `origin` names the output in errors.
+    pub fn new(
+        probes: Vec<Probe>,
+        mut out: W,
+        limit: u64,
+        origin: &str,
+    ) -> Result<Self, ResultsError> {
+        let mut names = vec!["time".to_string()];
+        names.extend(probes.iter().map(|p| p.label.clone()));
+        let mut header = Vec::new();
+        write_header(&mut header, &names).map_err(|source| io_error(origin, source))?;
+        out.write_all(&header)
+            .map_err(|source| io_error(origin, source))?;
+        Ok(CsvRecorder {
+            row: vec![f64::NAN; names.len()],
+            reader: ProbeReader::new(probes),
+            line: Vec::new(),
+            digits: ryu::Buffer::new(),
+            out,
+            written: header.len() as u64,
+            limit,
+            full_at: None,
+            origin: origin.to_string(),
+        })
+    }
+
+    /// The time of the first point that did not fit under the limit, if one did not.
+    pub fn full_at(&self) -> Option<f64> {
+        self.full_at
+    }
+
+    /// The bytes written so far.
+    pub fn written(&self) -> u64 {
+        self.written
+    }
+
+    /// Flushes what is buffered, for a reader of the output.
+    pub fn flush(&mut self) -> Result<(), ResultsError> {
+        self.out
+            .flush()
+            .map_err(|source| io_error(&self.origin, source))
+    }
+
+    /// The values of the last point recorded (column 0 the time).
+    pub fn last_row(&self) -> &[f64] {
+        &self.row
+    }
+}
+
+fn io_error(origin: &str, source: std::io::Error) -> ResultsError {
+    ResultsError::Io {
+        path: origin.to_string(),
+        source,
+    }
+}
+
+impl<W: Write> Observer for CsvRecorder<W> {
+    fn observe(&mut self, time: f64, execution: &mut Execution) -> Result<(), ExecutionError> {
+        self.row[0] = time;
+        self.reader.read(execution, &mut self.row[1..])?;
+        if self.full_at.is_some() {
+            return Ok(());
+        }
+        self.line.clear();
+        write_row(&mut self.line, &mut self.digits, &self.row)
+            .map_err(|source| io_error(&self.origin, source))?;
+        if self.written + self.line.len() as u64 > self.limit {
+            self.full_at = Some(time);
+            return Ok(());
+        }
+        self.out
+            .write_all(&self.line)
+            .map_err(|source| io_error(&self.origin, source))?;
+        self.written += self.line.len() as u64;
+        Ok(())
     }
 }

@@ -62,15 +62,6 @@ impl Interface {
             "the oracle models synchronous FMUs with FMU states and without derivatives, \
              not {co_simulation:?}"
         );
-        let declared = |name: &Option<String>| {
-            name.as_ref().and_then(|n| {
-                description
-                    .type_definitions
-                    .simple_types
-                    .iter()
-                    .find(|s| &s.name == n)
-            })
-        };
         let variables = description
             .model_variables
             .variables
@@ -78,12 +69,8 @@ impl Interface {
             .map(|v| {
                 let (min, max, start) = match &v.value {
                     VariableValue::Real(r) => {
-                        let base = declared(&r.declared_type).and_then(|t| t.real.as_ref());
-                        (
-                            r.min.or(base.and_then(|b| b.min)),
-                            r.max.or(base.and_then(|b| b.max)),
-                            r.start,
-                        )
+                        let (min, max) = v.real_range(description);
+                        (min, max, r.start)
                     }
                     VariableValue::Integer(i) => (
                         i.min.map(f64::from),
