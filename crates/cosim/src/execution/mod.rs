@@ -359,7 +359,7 @@ pub fn run(
     mut progress: impl FnMut(f64),
 ) -> RunOutcome {
     let steps = execution.steps_to(stop);
-    execution.planned_steps = Some(execution.steps_done() + steps);
+    execution.plan_steps(steps);
     let observe = |execution: &mut Execution,
                    observers: &mut [&mut dyn Observer]|
      -> Result<(), ExecutionError> {

@@ -213,9 +213,7 @@ impl ScenarioEvents {
             fired: Vec::new(),
         }
     }
-}
 
-impl ScenarioEvents {
     /// Adds events to those still to fire, none before `now` (a live run's current time):
     /// each after the events of the same time already there, as a file's later line would be.
     pub fn insert(&mut self, added: ScenarioEvents, now: f64) -> Result<(), ExecutionError> {
