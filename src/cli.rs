@@ -80,8 +80,8 @@ pub struct StudioArgs {
     /// machines, and it says so.
     #[arg(long, default_value = "127.0.0.1")]
     pub bind: std::net::IpAddr,
-    /// At most this many sessions (browser tabs) at once.
-    #[arg(long, default_value_t = 8)]
+    /// At most this many sessions (browser tabs) at once, 1 or more.
+    #[arg(long, default_value_t = 8, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
     pub max_sessions: usize,
 }
 

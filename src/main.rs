@@ -529,7 +529,7 @@ fn studio(args: &ship_cosim::cli::StudioArgs) -> Result<()> {
     let mut options = ship_cosim::studio::Options::new(&args.system);
     options.port = args.port;
     options.bind = args.bind;
-    options.max_sessions = args.max_sessions.max(1);
+    options.max_sessions = args.max_sessions;
     // For work on the page: serve it from its build folder instead of the binary.
     options.assets = std::env::var_os("SHIP_COSIM_STUDIO_ASSETS").map(Into::into);
     ship_cosim::studio::run(options)

@@ -185,3 +185,17 @@ fn a_closed_stdout_is_not_a_panic() {
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert_eq!(output.status.code(), Some(0), "{stderr}");
 }
+
+#[test]
+fn a_studio_with_no_sessions_is_refused_before_it_serves() {
+    let (ok, output) = ship_cosim(&[
+        "studio",
+        "experiments",
+        "--port",
+        "0",
+        "--max-sessions",
+        "0",
+    ]);
+    assert!(!ok, "{output}");
+    assert!(output.contains("--max-sessions"), "{output}");
+}
